@@ -1,0 +1,40 @@
+"""auvopt: feasible, energy-aware trajectories for Autonomous Underwater Vehicles.
+
+Rule-based baseline (:func:`check_path`, after Franchi et al., WNS3 2018) and an
+optimisation planner (:func:`plan`) that returns the same :class:`Trajectory` type.
+"""
+
+from auvopt.errors import (
+    AuvoptError,
+    InfeasibleMission,
+    InvalidInput,
+    SolverError,
+    VehicleFileError,
+    VerificationError,
+)
+from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
+from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
+from auvopt.waypoint import Waypoint, wrap_angle
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "AuvoptError",
+    "GliderParams",
+    "GridData",
+    "HoverParams",
+    "InfeasibleMission",
+    "InvalidInput",
+    "Kind",
+    "SolverError",
+    "SolverStats",
+    "Status",
+    "TorpedoParams",
+    "Trajectory",
+    "Vehicle",
+    "VehicleFileError",
+    "VerificationError",
+    "Waypoint",
+    "__version__",
+    "wrap_angle",
+]

@@ -1,0 +1,147 @@
+"""``check_path``: the leg-by-leg rule-based planner (SPEC section 5)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+
+from auvopt.baseline.glider import glider_leg
+from auvopt.baseline.hover import hover_leg
+from auvopt.baseline.legs import Leg
+from auvopt.baseline.schedule import (
+    GEOM_EPS,
+    LegResult,
+    Primitive,
+    earliest_arrival,
+    schedule,
+)
+from auvopt.baseline.torpedo import torpedo_leg
+from auvopt.errors import InfeasibleMission
+from auvopt.mission import leg_label, validate_mission
+from auvopt.trajectory import Status, Trajectory, make_attitude_knots
+from auvopt.vehicle import Kind, Vehicle
+from auvopt.waypoint import Waypoint
+
+__all__ = ["check_path", "initial_heading", "leg_earliest_arrival"]
+
+_RULES: dict[Kind, Callable[[Vehicle, Leg], list[Primitive]]] = {
+    Kind.HOVER: hover_leg,
+    Kind.TORPEDO: torpedo_leg,
+    Kind.GLIDER: glider_leg,
+}
+
+
+def initial_heading(waypoints: Sequence[Waypoint]) -> float:
+    """Yaw at the start: toward the first waypoint not straight above/below the start
+    (0 when every waypoint is) [rad]."""
+    w0 = waypoints[0]
+    for w in waypoints[1:]:
+        if math.hypot(w.x - w0.x, w.y - w0.y) > GEOM_EPS:
+            return math.atan2(w.y - w0.y, w.x - w0.x)
+    return 0.0
+
+
+def _with_leg(err: InfeasibleMission, leg: int, label: str) -> InfeasibleMission:
+    if err.leg is not None:
+        return err
+    return InfeasibleMission(f"{label}: {err}", limit=err.limit, value=err.value,
+                             bound=err.bound, leg=leg, earliest_arrival=err.earliest_arrival)
+
+
+def _plan_leg(vehicle: Vehicle, wps: Sequence[Waypoint], i: int, yaw: float,
+              pitch: float, t_end: float) -> LegResult:
+    a, b = wps[i], wps[i + 1]
+    label = leg_label(wps, i)
+    leg = Leg(a.position, b.position, yaw, first=(i == 0))
+    try:
+        prims = _RULES[vehicle.kind](vehicle, leg)
+        res = schedule(vehicle, prims, a.position, float(a.t), t_end,  # type: ignore[arg-type]
+                       yaw, pitch, i, label)
+    except InfeasibleMission as err:
+        raise _with_leg(err, i, label) from None
+    for _, (_, _, z), _ in res.starts:
+        if not 0.0 <= z <= vehicle.max_depth:
+            name, bound = ("surface", 0.0) if z < 0 else ("max_depth", vehicle.max_depth)
+            raise InfeasibleMission(
+                f"{vehicle.name}, {label}: the manoeuvre reaches depth z={z:.6g} m outside "
+                f"[0, {vehicle.max_depth:g}] m", limit=name, value=z, bound=bound, leg=i)
+    return res
+
+
+def leg_earliest_arrival(vehicle: Vehicle, p0: Waypoint, p1: Waypoint, yaw: float,
+                         first: bool = False) -> float:
+    """Earliest time [s] the baseline reaches ``p1`` from ``p0`` (at ``p0.t``) with heading
+    ``yaw``: every fixed manoeuvre plus each flexible move at its top speed."""
+    prims = _RULES[vehicle.kind](vehicle, Leg(p0.position, p1.position, yaw, first=first))
+    return earliest_arrival(prims, p0.position, float(p0.t))  # type: ignore[arg-type]
+
+
+def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
+    """Rule-based trajectory through timed waypoints (the paper's ``CheckPath``).
+
+    Each leg ``S = (t0, p0) -> E = (t1, p1)`` is flown with the fixed pattern of the
+    vehicle's kind (dive, rotate, go straight; see :func:`auvopt.baseline.hover.hover_leg`,
+    :func:`~auvopt.baseline.torpedo.torpedo_leg`, :func:`~auvopt.baseline.glider.glider_leg`),
+    every manoeuvre at its maximum rate; the heading carries over between legs and the
+    vehicle starts pointing at its first destination, pitch 0, at rest. Energy is
+    ``sum of P(v) * duration`` over the straight segments plus ``hotel_power * duration``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    waypoints : sequence of Waypoint
+        At least two, every time given and strictly increasing, ``0 <= z <= max_depth``.
+
+    Returns
+    -------
+    Trajectory
+        ``status="baseline"``; its waypoints are exactly the baseline's points, each with
+        the action that starts there (``"stop"`` last). Verified by
+        :func:`auvopt.verify.verify` before it is returned.
+
+    Raises
+    ------
+    InvalidInput
+        Malformed waypoints.
+    InfeasibleMission
+        A leg breaks a limit; the error names the limit, both numbers, the leg, and for an
+        early arrival the earliest feasible arrival (``err.earliest_arrival``).
+    """
+    from auvopt.verify import verify  # the checker is independent of this module
+
+    wps = validate_mission(vehicle, waypoints)
+    yaw, pitch = initial_heading(wps), 0.0
+    knots: list[tuple[float, float, float]] = [(float(wps[0].t), yaw, pitch)]  # type: ignore[arg-type]
+    starts: list[tuple[float, tuple[float, float, float], str]] = []
+    resets: list[float] = []
+    energy = 0.0
+    for i in range(len(wps) - 1):
+        t_end = float(wps[i + 1].t)  # type: ignore[arg-type]
+        res = _plan_leg(vehicle, wps, i, yaw, pitch, t_end)
+        starts += res.starts
+        knots += res.knots
+        energy += res.energy
+        yaw, pitch = res.yaw, res.pitch
+        if vehicle.kind is Kind.TORPEDO and pitch != 0.0 and i < len(wps) - 2:
+            knots.append((t_end, yaw, 0.0))  # the reset whose time the set-pitch hold paid
+            resets.append(t_end)
+            pitch = 0.0
+    duration = float(wps[-1].t) - float(wps[0].t)  # type: ignore[arg-type]
+    energy += vehicle.hotel_power * duration
+    if energy > vehicle.battery_capacity:
+        raise InfeasibleMission(
+            f"{vehicle.name}: the baseline needs {energy:.6g} J, more than the battery's "
+            f"{vehicle.battery_capacity:.6g} J", limit="battery", value=energy,
+            bound=vehicle.battery_capacity)
+    points = [Waypoint(t, *p) for t, p, _ in starts] + [wps[-1]]
+    traj = Trajectory(
+        waypoints=points, actions=[a for _, _, a in starts] + ["stop"], energy=energy,
+        status=Status.BASELINE, vehicle=vehicle.name, planner="baseline",
+        attitude_knots=make_attitude_knots(knots), lumped_pitch_resets=tuple(resets),
+        message="rule-based baseline (Franchi et al., WNS3 2018)",
+    )
+    verify(vehicle, traj, wps, allowed_pitch_jumps=resets).raise_if_failed()
+    return traj
+
+

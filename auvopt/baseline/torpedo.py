@@ -1,0 +1,53 @@
+"""Torpedo vehicles (Remus): rotate, set pitch, go straight; steep legs overshoot."""
+
+from __future__ import annotations
+
+import math
+
+from auvopt.baseline.legs import Leg, ahead, rotation
+from auvopt.baseline.schedule import ANGLE_EPS, GEOM_EPS, Hold, Move, Primitive
+from auvopt.vehicle import TorpedoParams, Vehicle
+
+__all__ = ["torpedo_leg"]
+
+
+def torpedo_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
+    """Rule of SPEC section 5 for a torpedo leg, ``p = atan2(dz, h)``.
+
+    After the first leg, rotate to the new heading. Inside the cone
+    (``|p| <= max_pitch``): hold ``2|p|/max_pitch_rate`` (pitch set and reset lumped,
+    skipped when ``p = 0``), then go straight along the 3-D line at ``length/(time left)``.
+    Outside: set pitch to ``±max_pitch`` (``max_pitch/max_pitch_rate`` s), go straight at
+    ``cruise_speed`` until the stop depth (horizontal run ``|dz|/tan(max_pitch)``), reset
+    pitch (same hold), turn toward the stop if needed (an overshoot is a turn of pi) and go
+    straight horizontally at ``distance/(time left)``.
+    """
+    m = vehicle.model
+    if not isinstance(m, TorpedoParams):
+        raise TypeError("torpedo_leg needs a torpedo vehicle")
+    x0, y0, _ = leg.p0
+    yaw, turn = rotation(leg.yaw, x0, y0, leg.p1[0], leg.p1[1], vehicle.max_yaw_rate, 0.0,
+                         allowed=not leg.first)
+    prims: list[Primitive] = list(turn)
+    if not (leg.horizontal or leg.vertical):
+        return prims
+    p, mp, q = leg.path_angle, m.max_pitch, m.max_pitch_rate
+    if abs(p) <= mp:
+        if abs(p) > ANGLE_EPS:
+            prims.append(Hold("set pitch", 2 * abs(p) / q, yaw, p, abs(p) / q))
+        prims.append(Move("go straight", leg.p1, yaw, p, v_max=vehicle.max_speed))
+        return prims
+    pitch = math.copysign(mp, leg.dz)
+    bottom = ahead(leg.p0, yaw, abs(leg.dz) / math.tan(mp), leg.dz)
+    run = abs(leg.dz) / math.sin(mp)
+    prims += [
+        Hold("set pitch", mp / q, yaw, pitch, mp / q),
+        Move("go straight", bottom, yaw, pitch, duration=run / vehicle.cruise_speed),
+        Hold("set pitch", mp / q, yaw, 0.0, mp / q),
+    ]
+    yaw, turn = rotation(yaw, bottom[0], bottom[1], leg.p1[0], leg.p1[1],
+                         vehicle.max_yaw_rate, 0.0)
+    prims += turn
+    if math.dist(bottom, leg.p1) > GEOM_EPS:
+        prims.append(Move("go straight", leg.p1, yaw, 0.0, v_max=vehicle.max_speed))
+    return prims

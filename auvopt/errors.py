@@ -1,0 +1,92 @@
+"""The exception hierarchy of auvopt.
+
+Every error the library raises on purpose derives from :class:`AuvoptError`, so a
+caller can catch everything auvopt-specific with one ``except`` clause::
+
+    AuvoptError
+    ├── InvalidInput        (also a ValueError)  bad argument: NaN, unknown name, bad grid ...
+    ├── VehicleFileError    (also a ValueError)  malformed vehicle file: names file and key
+    ├── InfeasibleMission                        no trajectory can satisfy the mission
+    ├── SolverError                              the NLP failed and no fallback exists
+    └── VerificationError                        a trajectory failed the independent check
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "AuvoptError",
+    "InfeasibleMission",
+    "InvalidInput",
+    "SolverError",
+    "VehicleFileError",
+    "VerificationError",
+]
+
+
+class AuvoptError(Exception):
+    """Base class of every error raised by auvopt."""
+
+
+class InvalidInput(AuvoptError, ValueError):
+    """An argument is malformed: not finite, of the wrong type, an unknown name, out of range."""
+
+
+class VehicleFileError(AuvoptError, ValueError):
+    """A vehicle file is malformed.
+
+    Attributes
+    ----------
+    file : str
+        Path (or bundled name) of the offending file.
+    key : str or None
+        The offending key, dotted (``"limits.max_depth_m"``), or None for file-level faults.
+    """
+
+    def __init__(self, file: str, key: str | None, problem: str) -> None:
+        self.file = file
+        self.key = key
+        where = f"{file}: key '{key}'" if key else file
+        super().__init__(f"{where}: {problem}")
+
+
+class InfeasibleMission(AuvoptError):
+    """No trajectory satisfies the mission within the vehicle's limits.
+
+    Attributes
+    ----------
+    limit : str
+        Name of the violated limit (``"max_speed"``, ``"max_depth"``, ``"arrival_time"`` ...).
+    value : float or None
+        The value the mission would need.
+    bound : float or None
+        The vehicle's limit.
+    leg : int or None
+        Zero-based index of the offending leg (waypoint ``leg`` to ``leg + 1``).
+    earliest_arrival : float or None
+        For a too-early arrival: the earliest feasible arrival time at the leg's end [s].
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        limit: str,
+        value: float | None = None,
+        bound: float | None = None,
+        leg: int | None = None,
+        earliest_arrival: float | None = None,
+    ) -> None:
+        self.limit = limit
+        self.value = value
+        self.bound = bound
+        self.leg = leg
+        self.earliest_arrival = earliest_arrival
+        super().__init__(message)
+
+
+class SolverError(AuvoptError):
+    """The optimisation failed and no verified fallback trajectory was available."""
+
+
+class VerificationError(AuvoptError):
+    """A trajectory failed the independent dense check (a bug if raised for a baseline)."""

@@ -1,0 +1,278 @@
+"""The one result type of every planner: :class:`Trajectory`.
+
+Between consecutive waypoints the vehicle moves in a straight line at constant velocity
+(ns-3 ``WaypointMobilityModel`` semantics). The attitude (yaw, pitch) is a separate
+piecewise-linear signal through *attitude knots*, so that in-place manoeuvres (rotate,
+set pitch) show their rate-limited change while the position holds still.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import NamedTuple, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from auvopt.errors import InvalidInput
+from auvopt.waypoint import Waypoint
+
+__all__ = ["Status", "SolverStats", "GridData", "TableRow", "Trajectory"]
+
+FloatArray = NDArray[np.float64]
+
+
+class Status(str, Enum):
+    """Outcome of a planner; compares equal to its string value."""
+
+    BASELINE = "baseline"                    #: rule-based planner, feasible
+    OPTIMAL = "optimal"                      #: NLP solved to tolerance and verified
+    ACCEPTABLE = "acceptable"                #: NLP stopped at IPOPT's acceptable level, verified
+    BASELINE_FALLBACK = "baseline_fallback"  #: NLP failed; this is the verified baseline
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True)
+class SolverStats:
+    """What the NLP solver reported.
+
+    Attributes
+    ----------
+    solver : str
+        Back end name (``"ipopt"``, ``"fatrop"``, ``"sqp-osqp"``).
+    return_status : str
+        The solver's own status string.
+    success : bool
+        Whether the solver claimed success (before verification).
+    iterations : int
+        Iteration count.
+    solve_seconds : float
+        Wall time of the solve call [s] (excludes building the NLP).
+    objective : float
+        Final objective value.
+    """
+
+    solver: str
+    return_status: str
+    success: bool
+    iterations: int
+    solve_seconds: float
+    objective: float
+
+
+@dataclass(frozen=True)
+class GridData:
+    """The NLP's discrete solution: states at nodes, controls on intervals.
+
+    Attributes
+    ----------
+    times : ndarray, shape (N+1,)
+        Node times [s].
+    states : ndarray, shape (N+1, nx)
+        State values at the nodes, columns named by ``state_names``.
+    controls : ndarray, shape (N, nu)
+        Piecewise-constant controls on the N intervals, columns named by ``control_names``.
+    state_names, control_names : tuple of str
+    phase_of_interval : ndarray of int, shape (N,)
+        The phase (leg or glider sub-leg) each interval belongs to.
+    """
+
+    times: FloatArray
+    states: FloatArray
+    controls: FloatArray
+    state_names: tuple[str, ...]
+    control_names: tuple[str, ...]
+    phase_of_interval: NDArray[np.int64]
+
+
+class TableRow(NamedTuple):
+    """One row of :meth:`Trajectory.table`, like the paper's Table 2."""
+
+    time: float
+    x: float
+    y: float
+    z: float
+    action: str
+
+
+def _piecewise_linear(knots_t: FloatArray, values: FloatArray, t: FloatArray) -> FloatArray:
+    """Evaluate a piecewise-linear signal; at a repeated knot time the later value wins."""
+    idx = np.searchsorted(knots_t, t, side="right") - 1
+    idx = np.clip(idx, 0, len(knots_t) - 2)
+    t0, t1 = knots_t[idx], knots_t[idx + 1]
+    span = t1 - t0
+    frac = np.divide(t - t0, span, out=np.ones_like(t), where=span > 0)
+    frac = np.clip(frac, 0.0, 1.0)
+    v0, v1 = values[idx], values[idx + 1]
+    out: FloatArray = v0 + (v1 - v0) * frac[:, None] if values.ndim == 2 else v0 + (v1 - v0) * frac
+    return out
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A planned, verified trajectory.
+
+    Attributes
+    ----------
+    waypoints : list of Waypoint
+        Time-ordered, start and stop included. Straight constant-velocity motion between.
+    actions : list of str
+        The action that starts at each waypoint (``"dive"``, ``"rise"``, ``"set pitch"``,
+        ``"set yaw"``, ``"go straight"``, ``"hold"``, ``"turn"``, ... and ``"stop"`` last).
+    energy : float
+        ``integral of P dt`` over the trajectory [J], hotel power included.
+    status : Status
+        How it was obtained; ``str(status)`` is one of the :class:`Status` values.
+    vehicle : str
+        Name of the vehicle.
+    planner : str
+        ``"baseline"`` or ``"nlp"``.
+    attitude_knots : ndarray, shape (K, 3)
+        Columns time [s], yaw [rad] (unwrapped), pitch [rad]; piecewise linear between.
+    message : str
+        Human-readable note (e.g. why a fallback happened).
+    grid : GridData or None
+        The NLP's node states and interval controls (None for the baseline).
+    solver : SolverStats or None
+        NLP solver statistics (None for the baseline).
+    lumped_pitch_resets : tuple of float
+        Times [s] where the baseline torpedo's pitch returns to 0 at once: the paper lumps
+        the reset's time into the leg's initial ``set pitch`` hold.
+    """
+
+    waypoints: list[Waypoint]
+    actions: list[str]
+    energy: float
+    status: Status
+    vehicle: str
+    planner: str
+    attitude_knots: FloatArray
+    message: str = ""
+    grid: GridData | None = None
+    solver: SolverStats | None = None
+    lumped_pitch_resets: tuple[float, ...] = ()
+    _times: FloatArray = field(init=False, repr=False, compare=False)
+    _points: FloatArray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        times = np.array([w.t for w in self.waypoints], dtype=float)
+        points = np.array([w.position for w in self.waypoints], dtype=float).reshape(-1, 3)
+        if len(self.actions) != len(self.waypoints):
+            raise InvalidInput(
+                f"{len(self.actions)} actions for {len(self.waypoints)} waypoints"
+            )
+        if len(times) < 2 or np.any(np.diff(times) < 0):
+            raise InvalidInput("a trajectory needs >= 2 waypoints in time order")
+        object.__setattr__(self, "_times", times)
+        object.__setattr__(self, "_points", points)
+
+    @property
+    def success(self) -> bool:
+        """True unless the result is a fallback."""
+        return self.status is not Status.BASELINE_FALLBACK
+
+    @property
+    def start_time(self) -> float:
+        """Time of the first waypoint [s]."""
+        return float(self._times[0])
+
+    @property
+    def end_time(self) -> float:
+        """Time of the last waypoint [s]."""
+        return float(self._times[-1])
+
+    @property
+    def duration(self) -> float:
+        """``end_time - start_time`` [s]."""
+        return self.end_time - self.start_time
+
+    @property
+    def times(self) -> FloatArray:
+        """Waypoint times, shape (n,) [s]."""
+        return self._times.copy()
+
+    @property
+    def points(self) -> FloatArray:
+        """Waypoint positions, shape (n, 3) [m]."""
+        return self._points.copy()
+
+    def _check_times(self, t: ArrayLike) -> FloatArray:
+        arr = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        if not np.all(np.isfinite(arr)):
+            raise InvalidInput("sample times must be finite")
+        slack = 1e-9 * max(1.0, abs(self.end_time))
+        bad = (arr < self.start_time - slack) | (arr > self.end_time + slack)
+        if np.any(bad):
+            raise InvalidInput(
+                f"sample time {arr[bad][0]} outside the trajectory's span "
+                f"[{self.start_time}, {self.end_time}] s"
+            )
+        return np.clip(arr, self.start_time, self.end_time)
+
+    def positions(self, t: ArrayLike) -> FloatArray:
+        """Positions at the times ``t`` (scalar or array inside the span).
+
+        Returns
+        -------
+        ndarray, shape (n, 3)
+            x, y, z [m], straight-line constant-velocity interpolation between waypoints.
+        """
+        return _piecewise_linear(self._times, self._points, self._check_times(t))
+
+    def velocities(self, t: ArrayLike) -> FloatArray:
+        """Velocities ``dp/dt`` at the times ``t``, shape (n, 3) [m/s].
+
+        The velocity of the segment that starts at or before ``t`` (right-continuous).
+        """
+        tt = self._check_times(t)
+        seg = np.clip(np.searchsorted(self._times, tt, side="right") - 1, 0, len(self._times) - 2)
+        dt = np.diff(self._times)
+        dp = np.diff(self._points, axis=0)
+        vel = np.divide(dp, dt[:, None], out=np.zeros_like(dp), where=dt[:, None] > 0)
+        out: FloatArray = vel[seg]
+        return out
+
+    def attitude(self, t: ArrayLike) -> FloatArray:
+        """Yaw and pitch at the times ``t``.
+
+        Returns
+        -------
+        ndarray, shape (n, 2)
+            Yaw ``psi`` wrapped to (-pi, pi] and pitch ``theta`` (positive descending) [rad].
+        """
+        tt = self._check_times(t)
+        k = self.attitude_knots
+        out = _piecewise_linear(k[:, 0], k[:, 1:], tt)
+        out[:, 0] = np.pi - np.mod(np.pi - out[:, 0], 2.0 * np.pi)
+        return out
+
+    def table(self) -> list[TableRow]:
+        """Rows of time, x, y, z, action (one per waypoint)."""
+        return [
+            TableRow(float(w.t), w.x, w.y, w.z, a)  # type: ignore[arg-type]
+            for w, a in zip(self.waypoints, self.actions)
+        ]
+
+    def format_table(self) -> str:
+        """The :meth:`table` as aligned text."""
+        lines = [f"{'time [s]':>12} {'x [m]':>12} {'y [m]':>12} {'z [m]':>12}  action"]
+        lines += [
+            f"{r.time:12.3f} {r.x:12.3f} {r.y:12.3f} {r.z:12.3f}  {r.action}"
+            for r in self.table()
+        ]
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        """One line: vehicle, planner, status, duration and energy."""
+        return (
+            f"{self.vehicle} [{self.planner}, {self.status}]: {len(self.waypoints)} waypoints, "
+            f"duration {self.duration:.3f} s, energy {self.energy:.3f} J"
+        )
+
+
+def make_attitude_knots(rows: Sequence[tuple[float, float, float]]) -> FloatArray:
+    """Stack ``(t, yaw, pitch)`` rows into the ``attitude_knots`` array."""
+    return np.asarray(rows, dtype=float).reshape(-1, 3)

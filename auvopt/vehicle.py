@@ -1,0 +1,190 @@
+"""Vehicle descriptions: immutable data, one small parameter block per kind.
+
+A :class:`Vehicle` holds the limits every kind shares (depth, speeds, yaw rate, hotel
+power, battery) and a kind-specific block: :class:`HoverParams` (Typhoon, MARTA),
+:class:`TorpedoParams` (Remus) or :class:`GliderParams` (SeaGlider). Vehicles are read
+from TOML files by :func:`auvopt.load_vehicle`. All quantities are SI.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from enum import Enum
+from typing import Union
+
+from auvopt.errors import InvalidInput
+
+__all__ = ["Kind", "HoverParams", "TorpedoParams", "GliderParams", "Vehicle"]
+
+
+class Kind(str, Enum):
+    """The vehicle kinds: each has its own baseline rules and NLP model."""
+
+    HOVER = "hover"
+    TORPEDO = "torpedo"
+    GLIDER = "glider"
+
+
+@dataclass(frozen=True)
+class HoverParams:
+    """Hovering vehicle: independent surge and heave thrusters.
+
+    Power ``P = k_heave*|w|^3 + k_surge*|u_h|^3`` [W] for heave speed ``w`` and
+    horizontal speed ``u_h`` [m/s].
+
+    Attributes
+    ----------
+    max_heave_speed : float
+        Bound on ``|w|`` [m/s].
+    k_heave, k_surge : float
+        Power constants [W s^3/m^3].
+    """
+
+    max_heave_speed: float
+    k_heave: float
+    k_surge: float
+
+
+@dataclass(frozen=True)
+class TorpedoParams:
+    """Torpedo-shaped vehicle: speed along the body axis, pitch and yaw rates.
+
+    Power ``P = k_surge*|v|^3`` [W] for speed ``v`` [m/s].
+
+    Attributes
+    ----------
+    max_pitch : float
+        Bound on ``|theta|`` [rad].
+    max_pitch_rate : float
+        Bound on ``|dtheta/dt|`` [rad/s].
+    k_surge : float
+        Power constant [W s^3/m^3].
+    min_speed : float
+        Lower bound on ``v`` while moving [m/s]; 0 (off) by default. NLP only.
+    min_turn_radius : float
+        ``|r| <= v / min_turn_radius``; 0 (off: turns on the spot) by default. NLP only.
+    """
+
+    max_pitch: float
+    max_pitch_rate: float
+    k_surge: float
+    min_speed: float = 0.0
+    min_turn_radius: float = 0.0
+
+
+@dataclass(frozen=True)
+class GliderParams:
+    """Buoyancy-driven glider with an Eriksen-type glide polar.
+
+    Lift ``L = q l^2 a alpha``, drag ``D = q l^2 (b q^(-1/4) + c alpha^2)``,
+    ``q = rho V^2 / 2``. A steady glide at path angle ``theta`` needs net buoyancy
+    ``B = K (1 - sqrt(1 - 4/(lam tan^2 theta)))`` with
+    ``lam = a^2 q^(1/4)/(b c)``, ``K = q l^2 a^2 sin|theta|/(2 c cos^2 theta)``;
+    power ``P = |B| |V sin theta|`` [W].
+
+    Attributes
+    ----------
+    min_pitch, max_pitch : float
+        Bounds on the glide angle ``|theta|`` [rad].
+    max_buoyancy : float
+        Bound on ``|B|`` [N].
+    polar_a, polar_b, polar_c : float
+        Glide-polar coefficients ``a`` [1/rad], ``b`` [Pa^(1/4)], ``c`` [1/rad^2].
+    water_density : float
+        ``rho`` [kg/m^3].
+    hull_length : float
+        ``l`` [m].
+    """
+
+    min_pitch: float
+    max_pitch: float
+    max_buoyancy: float
+    polar_a: float
+    polar_b: float
+    polar_c: float
+    water_density: float
+    hull_length: float
+
+
+ModelParams = Union[HoverParams, TorpedoParams, GliderParams]
+
+_KIND_OF = {HoverParams: Kind.HOVER, TorpedoParams: Kind.TORPEDO, GliderParams: Kind.GLIDER}
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """An AUV: shared limits plus its kind's parameter block.
+
+    Attributes
+    ----------
+    name : str
+        Display name (``"Remus"``).
+    kind : Kind
+        ``hover``, ``torpedo`` or ``glider``; matches the type of ``model``.
+    max_depth : float
+        Depth bound ``0 <= z <= max_depth`` [m].
+    cruise_speed, max_speed : float
+        Cruise and maximum speed through the water [m/s] (surge for hover and torpedo,
+        glide speed for the glider).
+    max_yaw_rate : float
+        Bound on ``|dpsi/dt|`` [rad/s].
+    hotel_power : float
+        Constant electronics power [W], drawn always; 0 by default.
+    battery_capacity : float
+        Usable energy [J]; ``inf`` (unlimited) by default.
+    model : HoverParams or TorpedoParams or GliderParams
+        The kind-specific parameters.
+    description, source : str
+        Free text from the vehicle file.
+    file : str
+        Where the vehicle was read from.
+    """
+
+    name: str
+    kind: Kind
+    max_depth: float
+    cruise_speed: float
+    max_speed: float
+    max_yaw_rate: float
+    model: ModelParams
+    hotel_power: float = 0.0
+    battery_capacity: float = math.inf
+    description: str = ""
+    source: str = ""
+    file: str = ""
+
+    def __post_init__(self) -> None:
+        if _KIND_OF[type(self.model)] is not self.kind:
+            raise InvalidInput(
+                f"vehicle {self.name!r}: kind {self.kind.value!r} does not match "
+                f"parameters of type {type(self.model).__name__}"
+            )
+
+    def with_options(self, **overrides: float) -> Vehicle:
+        """A copy with some parameters replaced, shared or kind-specific.
+
+        Unknown names raise :class:`~auvopt.InvalidInput` listing the known ones;
+        values are checked as a vehicle file's would be (finite, non-negative).
+        """
+        shared = {f.name for f in dataclasses.fields(self)} - {"name", "kind", "model",
+                                                               "description", "source", "file"}
+        specific = {f.name for f in dataclasses.fields(self.model)}
+        unknown = sorted(set(overrides) - shared - specific)
+        if unknown:
+            raise InvalidInput(
+                f"unknown vehicle option(s) {unknown} for a {self.kind.value} vehicle; "
+                f"known: {sorted(shared | specific)}"
+            )
+        for key, value in overrides.items():
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise InvalidInput(f"vehicle option {key} must be a number, got {value!r}")
+            if math.isnan(value) or value < 0 or (math.isinf(value) and key != "battery_capacity"):
+                raise InvalidInput(f"vehicle option {key} must be finite and >= 0, got {value}")
+        model = dataclasses.replace(
+            self.model, **{k: float(v) for k, v in overrides.items() if k in specific}
+        )
+        return dataclasses.replace(
+            self, model=model, **{k: float(v) for k, v in overrides.items() if k in shared}
+        )

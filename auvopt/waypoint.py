@@ -1,0 +1,68 @@
+"""Timed waypoints and angle helpers (SPEC section 2 conventions)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from auvopt.errors import InvalidInput
+
+__all__ = ["Waypoint", "wrap_angle", "heading_between"]
+
+
+def _finite(name: str, value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InvalidInput(f"Waypoint.{name} must be a real number, got {value!r}")
+    out = float(value)
+    if not math.isfinite(out):
+        raise InvalidInput(f"Waypoint.{name} must be finite, got {out}")
+    return out
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A position with a time.
+
+    Parameters
+    ----------
+    t : float or None
+        Time [s]. ``None`` marks a free arrival time (optimisation planner only).
+    x, y : float
+        Horizontal position [m].
+    z : float
+        Depth [m], positive down; the sea surface is ``z = 0``.
+    """
+
+    t: float | None
+    x: float
+    y: float
+    z: float
+
+    def __post_init__(self) -> None:
+        if self.t is not None:
+            object.__setattr__(self, "t", _finite("t", self.t))
+        for name in ("x", "y", "z"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """``(x, y, z)`` [m]."""
+        return (self.x, self.y, self.z)
+
+    def at(self, t: float | None) -> Waypoint:
+        """The same position at another time."""
+        return Waypoint(t, self.x, self.y, self.z)
+
+
+def wrap_angle(a: float) -> float:
+    """Wrap an angle to (-pi, pi] [rad]."""
+    w = math.remainder(a, 2.0 * math.pi)  # in [-pi, pi]
+    return math.pi if w == -math.pi else w
+
+
+def heading_between(x0: float, y0: float, x1: float, y1: float) -> float | None:
+    """Yaw ``atan2(dy, dx)`` from one horizontal point to another, None when they coincide."""
+    dx, dy = x1 - x0, y1 - y0
+    if dx == 0.0 and dy == 0.0:
+        return None
+    return math.atan2(dy, dx)
