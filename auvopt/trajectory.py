@@ -235,18 +235,26 @@ class Trajectory:
         out: FloatArray = vel[seg]
         return out
 
-    def attitude(self, t: ArrayLike) -> FloatArray:
+    def attitude(self, t: ArrayLike, *, wrap: bool = True) -> FloatArray:
         """Yaw and pitch at the times ``t``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times inside the span [s].
+        wrap : bool
+            Wrap the yaw to (-pi, pi] (default); False gives the continuous yaw.
 
         Returns
         -------
         ndarray, shape (n, 2)
-            Yaw ``psi`` wrapped to (-pi, pi] and pitch ``theta`` (positive descending) [rad].
+            Yaw ``psi`` and pitch ``theta`` (flight-path angle, positive descending) [rad].
         """
         tt = self._check_times(t)
         k = self.attitude_knots
         out = _piecewise_linear(k[:, 0], k[:, 1:], tt)
-        out[:, 0] = np.pi - np.mod(np.pi - out[:, 0], 2.0 * np.pi)
+        if wrap:
+            out[:, 0] = np.pi - np.mod(np.pi - out[:, 0], 2.0 * np.pi)
         return out
 
     def table(self) -> list[TableRow]:

@@ -1,0 +1,197 @@
+"""The baseline as the NLP's initial guess: arrival times, phases and resampling.
+
+1. :func:`baseline_for` makes the rule-based plan feasible by moving free (and, when it
+   must, fixed) arrival times later until ``check_path`` accepts them.
+2. :func:`phases_of` cuts each leg into NLP phases: one per leg for hover and torpedo;
+   for a glider one per run of dives or climbs of the baseline (or ``yoyos`` pairs).
+3. :func:`resample` samples the baseline at the NLP's node times (time-warped onto the
+   mission's own arrival times) and derives the interval controls from the chords.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvopt.baseline import check_path
+from auvopt.errors import InfeasibleMission
+from auvopt.trajectory import Trajectory
+from auvopt.vehicle import Kind, Vehicle
+from auvopt.waypoint import Waypoint
+
+__all__ = ["BaselinePlan", "Phase", "baseline_for", "phases_of"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class BaselinePlan:
+    """A feasible baseline and how its times relate to the mission's.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        ``check_path`` on ``times``.
+    times : list of float
+        Arrival time at each user waypoint in the baseline [s].
+    fixed : list of bool
+        Which arrival times the NLP must keep.
+    targets : list of float
+        The NLP's guess of each arrival time: the given one where fixed, else the
+        baseline's (scaled between the fixed neighbours).
+    as_given : bool
+        The baseline meets every fixed time, so it is a valid fallback.
+    """
+
+    trajectory: Trajectory
+    times: list[float]
+    fixed: list[bool]
+    targets: list[float]
+    as_given: bool
+
+
+def _initial_times(wps: Sequence[Waypoint], fixed: Sequence[bool]) -> list[float]:
+    """Fill free times by path length between fixed ones (a tiny step after the last)."""
+    dist = [0.0] + [math.dist(a.position, b.position) for a, b in zip(wps, wps[1:])]
+    cum = np.cumsum(dist)
+    times: list[float] = [0.0] * len(wps)
+    anchors = [i for i, f in enumerate(fixed) if f]
+    for i in range(len(wps)):
+        if fixed[i]:
+            times[i] = float(wps[i].t)  # type: ignore[arg-type]
+            continue
+        prev = max(a for a in anchors if a < i)
+        nxt = [a for a in anchors if a > i]
+        t_prev = float(wps[prev].t)  # type: ignore[arg-type]
+        if nxt and cum[nxt[0]] > cum[prev]:
+            t_next = float(wps[nxt[0]].t)  # type: ignore[arg-type]
+            times[i] = t_prev + (t_next - t_prev) * (cum[i] - cum[prev]) / (cum[nxt[0]] - cum[prev])
+        else:
+            times[i] = times[i - 1] + 1e-6 * max(1.0, abs(times[i - 1]))
+    return times
+
+
+def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> BaselinePlan:
+    """A feasible baseline for the mission, moving arrival times later where needed.
+
+    Raises
+    ------
+    InfeasibleMission
+        When the rule-based plan fails for a reason other than an early arrival (depth,
+        glide angle, stall, battery): the NLP would start from nothing sensible.
+    """
+    fixed = [w.t is not None for w in wps]
+    if free_last:
+        fixed[-1] = False
+    times = _initial_times(wps, fixed)
+    for _ in range(4 * len(wps)):
+        try:
+            traj = check_path(vehicle, [w.at(t) for w, t in zip(wps, times)])
+            break
+        except InfeasibleMission as err:
+            if err.earliest_arrival is None or err.leg is None:
+                raise
+            i = err.leg + 1
+            shift = err.earliest_arrival - times[i]
+            shift += 1e-9 * max(1.0, abs(err.earliest_arrival))
+            times[i:] = [t + shift for t in times[i:]]
+    else:  # pragma: no cover - each pass fixes one leg, so this cannot run out
+        raise InfeasibleMission("could not time a baseline for the mission", limit="arrival_time")
+    as_given = all(not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
+                   for w, t, f in zip(wps, times, fixed))
+    return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), as_given)
+
+
+def _targets(wps: Sequence[Waypoint], times: list[float], fixed: list[bool]) -> list[float]:
+    """Fixed times as given; free ones scaled between their fixed neighbours."""
+    out = list(times)
+    anchors = [i for i, f in enumerate(fixed) if f]
+    for i in range(len(wps)):
+        if fixed[i]:
+            out[i] = float(wps[i].t)  # type: ignore[arg-type]
+            continue
+        prev = max(a for a in anchors if a < i)
+        nxt = [a for a in anchors if a > i]
+        if not nxt:
+            out[i] = out[prev] + (times[i] - times[prev])
+            continue
+        span_b = times[nxt[0]] - times[prev]
+        span_t = float(wps[nxt[0]].t) - float(wps[prev].t)  # type: ignore[arg-type]
+        out[i] = float(wps[prev].t) + (times[i] - times[prev]) * span_t / span_b  # type: ignore[arg-type]
+    return out
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One NLP phase: part of leg ``leg``, ``sign`` +1 dive / -1 climb (glider; else 0),
+    lasting ``[start, end]`` in baseline time."""
+
+    leg: int
+    sign: int
+    start: float
+    end: float
+
+
+def _glide_runs(traj: Trajectory, t0: float, t1: float) -> list[tuple[int, float, float]]:
+    """Runs of same-sign glides of the baseline inside ``[t0, t1]``: (sign, start, end)."""
+    runs: list[tuple[int, float, float]] = []
+    pts, times = traj.points, traj.times
+    for k in range(len(times) - 1):
+        a, b = times[k], times[k + 1]
+        if a < t0 - 1e-12 or b > t1 + 1e-9 * max(1.0, abs(t1)) or b <= a:
+            continue
+        dz = pts[k + 1, 2] - pts[k, 2]
+        moving = np.linalg.norm(pts[k + 1] - pts[k]) > 0
+        sign = (1 if dz > 0 else -1) if moving else 0
+        if runs and (sign == 0 or sign == runs[-1][0]):
+            runs[-1] = (runs[-1][0], runs[-1][1], b)
+        elif sign == 0:
+            runs.append((0, a, b))
+        elif runs and runs[-1][0] == 0:
+            runs[-1] = (sign, runs[-1][1], b)
+        else:
+            runs.append((sign, a, b))
+    if not runs:
+        return [(1, t0, t1)]
+    first = runs[0]
+    runs[0] = (first[0] or 1, t0, first[2])
+    runs[-1] = (runs[-1][0], runs[-1][1], t1)
+    return runs
+
+
+def phases_of(vehicle: Vehicle, plan: BaselinePlan, yoyos: int | None) -> list[Phase]:
+    """The NLP's phases, in baseline time (see module docstring)."""
+    out: list[Phase] = []
+    for leg in range(len(plan.times) - 1):
+        t0, t1 = plan.times[leg], plan.times[leg + 1]
+        if vehicle.kind is not Kind.GLIDER:
+            out.append(Phase(leg, 0, t0, t1))
+        elif yoyos is not None:
+            edges = np.linspace(t0, t1, 2 * yoyos + 1)
+            out += [Phase(leg, 1 if j % 2 == 0 else -1, float(edges[j]), float(edges[j + 1]))
+                    for j in range(2 * yoyos)]
+        else:
+            out += [Phase(leg, s, a, b) for s, a, b in _glide_runs(plan.trajectory, t0, t1)]
+    return out
+
+
+def split_intervals(phases: Sequence[Phase], grid: int, minimum: int = 3) -> list[int]:
+    """Intervals per phase: ``grid`` per leg, shared in proportion to phase duration."""
+    counts: list[int] = []
+    legs = sorted({p.leg for p in phases})
+    for leg in legs:
+        ph = [p for p in phases if p.leg == leg]
+        dur = np.array([max(p.end - p.start, 0.0) for p in ph])
+        share = dur / dur.sum() if dur.sum() > 0 else np.full(len(ph), 1.0 / len(ph))
+        n = np.maximum(minimum, np.round(share * grid)).astype(int)
+        counts += [int(v) for v in n]
+    return counts
+
+
+def warp(plan: BaselinePlan) -> tuple[FloatArray, FloatArray]:
+    """Knots ``(mission time, baseline time)`` of the piecewise-linear time warp."""
+    return np.asarray(plan.targets, dtype=float), np.asarray(plan.times, dtype=float)

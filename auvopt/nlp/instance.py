@@ -1,0 +1,154 @@
+"""One mission on a built NLP: parameters, bounds and the baseline initial guess.
+
+Mission data enter only through the parameter vector and the variable/constraint
+bounds, so one built NLP serves every mission of the same structure.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvopt.nlp.guess import BaselinePlan, Phase
+from auvopt.nlp.problem import Objective
+from auvopt.nlp.solvers import Bounds
+from auvopt.nlp.transcription import Transcription
+from auvopt.vehicle import GliderParams, Kind, Vehicle
+from auvopt.waypoint import Waypoint
+
+__all__ = ["Instance", "make_instance"]
+
+FloatArray = NDArray[np.float64]
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class Instance:
+    """Numbers of one solve: ``p``, bounds, the initial guess and the scaling used."""
+
+    p: FloatArray
+    bounds: Bounds
+    w0: FloatArray
+    origin: FloatArray      # (x0, y0, 0): positions are relative to it
+    t0: float
+    length_scale: float
+    time_scale: float
+    node_times_guess: FloatArray
+
+
+def _node_times(phases: Sequence[Phase], counts: Sequence[int], plan: BaselinePlan) -> tuple[
+        FloatArray, FloatArray]:
+    """Node times in mission time and the matching baseline times (linear per leg)."""
+    tm, tb = [plan.targets[0]], [plan.times[0]]
+    for ph, n in zip(phases, counts):
+        b0, b1 = plan.times[ph.leg], plan.times[ph.leg + 1]
+        m0, m1 = plan.targets[ph.leg], plan.targets[ph.leg + 1]
+        base = np.linspace(ph.start, ph.end, n + 1)[1:]
+        tb += list(base)
+        tm += list(m0 + (base - b0) * (m1 - m0) / (b1 - b0))
+    return np.asarray(tm), np.asarray(tb)
+
+
+def _glider_controls(g: GliderParams, speed: FloatArray, theta: FloatArray) -> FloatArray:
+    """``(s, alpha)`` of steady glides at the given speeds and angles (clipped guesses)."""
+    s = (0.5 * g.water_density * speed**2) ** 0.25
+    tan = np.tan(np.abs(theta))
+    disc = (g.polar_a * tan) ** 2 - 4 * g.polar_c * g.polar_b / np.maximum(s, 1e-12)
+    alpha = (g.polar_a * tan - np.sqrt(np.maximum(disc, 0.0))) / (2 * g.polar_c)
+    return np.column_stack([s, alpha])
+
+
+def _controls(vehicle: Vehicle, pos: FloatArray, att: FloatArray, h: FloatArray,
+              phase_sign: FloatArray) -> FloatArray:
+    """Interval controls from the chords of the sampled guess."""
+    vel = np.diff(pos, axis=0) / h[:, None]
+    rates = np.diff(att, axis=0) / h[:, None]
+    uh = np.hypot(vel[:, 0], vel[:, 1])
+    if vehicle.kind is Kind.HOVER:
+        return np.column_stack([uh, np.maximum(vel[:, 2], 0), np.maximum(-vel[:, 2], 0),
+                                rates[:, 0]])
+    speed = np.linalg.norm(vel, axis=1)
+    if vehicle.kind is Kind.TORPEDO:
+        return np.column_stack([speed, rates[:, 0], rates[:, 1]])
+    g = vehicle.model
+    assert isinstance(g, GliderParams)  # narrowing: kind is GLIDER here
+    theta = np.arctan2(vel[:, 2], uh)
+    lo, hi = g.min_pitch, g.max_pitch
+    theta = np.where(phase_sign > 0, np.clip(theta, lo, hi), np.clip(theta, -hi, -lo))
+    speed = np.maximum(speed, 1e-3 * vehicle.max_speed)
+    sa = _glider_controls(g, speed, theta)
+    return np.column_stack([sa[:, 0], theta, sa[:, 1], rates[:, 0]])
+
+
+def _objective_weights(objective: Objective, time_price: float, e_ref: float,
+                       t_ref: float) -> tuple[float, float, float]:
+    """``(w_E, w_T, scale)``: the objective is ``(w_E E + w_T t_N) / scale``."""
+    if objective is Objective.ENERGY:
+        return 1.0, 0.0, e_ref
+    if objective is Objective.TIME:
+        return 1e-6 * t_ref / e_ref, 1.0, t_ref  # energy only breaks ties
+    return 1.0, time_price, e_ref + time_price * t_ref
+
+
+def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
+                  plan: BaselinePlan, phases: Sequence[Phase], objective: Objective,
+                  time_price: float) -> Instance:
+    """Parameters, bounds and initial guess for one mission (see module docstring)."""
+    s, m = tr.structure, tr.structure.model
+    counts = s.phase_intervals
+    origin = np.array([wps[0].x, wps[0].y, 0.0])
+    rel = np.array([w.position for w in wps]) - origin
+    L = max(1.0, float(np.max(np.abs(rel))))
+    tm, tb = _node_times(phases, counts, plan)
+    t0 = float(tm[0])
+    T = max(1.0, float(tm[-1] - t0))
+    base = plan.trajectory
+    pos = base.positions(tb) - origin
+    att = base.attitude(tb, wrap=False)[:, : m.n_att]
+    h = np.diff(tm)
+    sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
+    u = _controls(vehicle, pos, att, h, sign)
+    e_ref = max(base.energy, 1e-9)
+    w_e, w_t, scale = _objective_weights(objective, time_price, e_ref, base.duration)
+    p = np.array(m.params(vehicle) + [vehicle.hotel_power, w_e, w_t, scale, L, T])
+
+    nx, N = s.nx, s.n_intervals
+    X = np.column_stack([pos / L, att, (tm - t0) / T, np.append(h, h[-1]) / T])
+    U = np.column_stack([u, np.append(np.diff(h), 0.0) / T])
+    lbx, ubx = np.full(tr.n_w, -INF), np.full(tr.n_w, INF)
+    ni, ci = tr.node_index, tr.control_index
+    a_lo, a_hi = m.attitude_bounds(vehicle)
+    lbx[ni[:, 2]], ubx[ni[:, 2]] = 0.0, vehicle.max_depth / L
+    for j in range(m.n_att):
+        lbx[ni[:, 3 + j]], ubx[ni[:, 3 + j]] = a_lo[j], a_hi[j]
+    it, ih = 3 + m.n_att, 4 + m.n_att
+    lbx[ni[:, it]] = 0.0
+    lbx[ni[:, ih]] = 1e-9
+    lbx[ni[0, 3:it]] = ubx[ni[0, 3:it]] = X[0, 3:it]   # start heading, pitch 0
+    lbx[ni[0, it]] = ubx[ni[0, it]] = 0.0
+    ends = s.phase_start_nodes
+    leg_end = {ph.leg: int(ends[j + 1]) for j, ph in enumerate(phases)}
+    for leg, k in leg_end.items():
+        lbx[ni[k, :3]] = ubx[ni[k, :3]] = rel[leg + 1] / L
+        if plan.fixed[leg + 1]:
+            lbx[ni[k, it]] = ubx[ni[k, it]] = (float(wps[leg + 1].t) - t0) / T  # type: ignore[arg-type]
+    lbx[ni[0, :3]] = ubx[ni[0, :3]] = rel[0] / L
+    for k in range(N):
+        u_lo, u_hi = m.control_bounds(vehicle, int(sign[k]))
+        lbx[ci[k, : m.n_u]], ubx[ci[k, : m.n_u]] = u_lo, u_hi
+        lbx[ci[k, m.n_u]] = ubx[ci[k, m.n_u]] = 0.0
+    for j in range(len(counts) - 1):
+        k = int(ends[j + 1]) - 1
+        lbx[ci[k, m.n_u]], ubx[ci[k, m.n_u]] = -INF, INF
+    w0 = np.zeros(tr.n_w)
+    w0[ni] = X
+    w0[ci] = U
+    w0 = np.clip(w0, lbx, ubx)
+    g_lo, g_hi = m.path_bounds(vehicle)
+    lbg = np.tile(np.concatenate([np.zeros(nx), g_lo]), N)
+    ubg = np.tile(np.concatenate([np.zeros(nx), g_hi]), N)
+    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm)

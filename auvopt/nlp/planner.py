@@ -1,0 +1,210 @@
+"""``plan``: the optimisation planner (SPEC section 6).
+
+Pipeline: validate -> baseline (initial guess, fallback) -> phases -> cached NLP for the
+structure -> bounds and guess for this mission -> solve -> trajectory -> independent
+verification -> result, or the verified baseline with status ``baseline_fallback``.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from auvopt.errors import InfeasibleMission, InvalidInput
+from auvopt.mission import validate_mission
+from auvopt.nlp.guess import BaselinePlan, Phase, baseline_for, phases_of, split_intervals
+from auvopt.nlp.instance import Instance, make_instance
+from auvopt.nlp.models import model_for
+from auvopt.nlp.problem import Objective, PlanOptions, parse_objective
+from auvopt.nlp.result import to_trajectory
+from auvopt.nlp.solvers import SolveResult, build_solver, solve
+from auvopt.nlp.transcription import Structure, Transcription
+from auvopt.trajectory import Status, Trajectory
+from auvopt.vehicle import Vehicle
+from auvopt.verify import verify
+from auvopt.waypoint import Waypoint
+
+__all__ = ["PlanWarning", "Planner", "plan"]
+
+
+class PlanWarning(UserWarning):
+    """The NLP did not deliver a verified optimum; the baseline was returned instead."""
+
+
+@dataclass
+class _Built:
+    transcription: Transcription
+    solvers: dict[tuple[str, bool], ca.Function]
+
+
+class Planner:
+    """A reusable optimisation planner holding a cache of built NLPs.
+
+    NLPs are built once per (kind, phase grid) and reused with the mission as
+    parameters and bounds; solvers once per (back end, warm-start flag, limits).
+
+    Parameters
+    ----------
+    cache_size : int
+        How many NLP structures to keep (least recently used are dropped).
+    """
+
+    def __init__(self, cache_size: int = 32) -> None:
+        self._cache: OrderedDict[Structure, _Built] = OrderedDict()
+        self._cache_size = cache_size
+
+    def built(self, structure: Structure) -> _Built:
+        """The (cached) transcription of a structure."""
+        if structure in self._cache:
+            self._cache.move_to_end(structure)
+            return self._cache[structure]
+        b = _Built(Transcription(structure), {})
+        self._cache[structure] = b
+        if len(self._cache) > self._cache_size:
+            self._cache.popitem(last=False)
+        return b
+
+    def solver(self, structure: Structure, opts: PlanOptions, warm: bool,
+               equality: list[bool]) -> tuple[Transcription, ca.Function]:
+        """The (cached) solver Function of a structure and back end."""
+        b = self.built(structure)
+        key = (f"{opts.solver}/{opts.max_iter}/{opts.tol}", warm)
+        if key not in b.solvers:
+            b.solvers[key] = build_solver(b.transcription, opts.solver, max_iter=opts.max_iter,
+                                          tol=opts.tol, warm=warm, equality=equality)
+        return b.transcription, b.solvers[key]
+
+    def prepare(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
+                objective: Objective, opts: PlanOptions) -> tuple[
+                    list[Waypoint], BaselinePlan, Structure, list[Phase]]:
+        """Validate, time a baseline, and derive the NLP structure for a mission."""
+        wps = validate_mission(vehicle, waypoints, require_times=False)
+        free_last = objective is not Objective.ENERGY or wps[-1].t is None
+        if objective is Objective.ENERGY and wps[-1].t is None and vehicle.hotel_power <= 0:
+            raise InvalidInput(
+                "objective 'energy' with a free final time needs hotel power > 0 (else the "
+                "energy falls without bound as the arrival moves later); give the last "
+                "waypoint a time or use objective='weighted' with a time_price")
+        plan_b = baseline_for(vehicle, wps, free_last)
+        phases = phases_of(vehicle, plan_b, opts.yoyos)
+        counts = split_intervals(phases, opts.grid)
+        return wps, plan_b, Structure(model_for(vehicle.kind), tuple(counts)), phases
+
+    def plan(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
+             objective: str | Objective = "energy", **options: Any) -> Trajectory:
+        """See :func:`auvopt.plan`."""
+        obj = parse_objective(objective)
+        opts = _options(options)
+        if obj is Objective.WEIGHTED and opts.time_price <= 0:
+            raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
+        wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj, opts)
+        tr0 = self.built(structure).transcription
+        inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price)
+        equality = list(np.asarray(inst.bounds.lbg == inst.bounds.ubg))
+        tr, solver = self.solver(structure, opts, False, equality)
+        res = solve(solver, opts.solver, inst.w0, inst.p, inst.bounds)
+        return finish(vehicle, wps, plan_b, tr, inst, res)
+
+
+def _options(options: dict[str, Any]) -> PlanOptions:
+    known = set(PlanOptions.__dataclass_fields__)
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise InvalidInput(f"unknown option(s) {unknown}; known: {sorted(known)}")
+    return PlanOptions(**options)
+
+
+def _status_of(res: SolveResult) -> Status | None:
+    if res.return_status == "Solved_To_Acceptable_Level":
+        return Status.ACCEPTABLE
+    return Status.OPTIMAL if res.success else None
+
+
+def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Transcription,
+           inst: Instance, res: SolveResult) -> Trajectory:
+    """Turn a solve into a verified trajectory, or fall back to the baseline."""
+    status = _status_of(res)
+    reason = f"{res.solver} returned '{res.return_status}'"
+    if status is not None and np.all(np.isfinite(res.w)):
+        traj = to_trajectory(tr, inst, vehicle, res, status)
+        mission = [w if fixed else w.at(None) for w, fixed in zip(wps, plan_b.fixed)]
+        report = verify(vehicle, traj, mission)
+        if report.passed:
+            return traj
+        reason = f"{reason} but the result failed verification: " + "; ".join(
+            f"{v.name} {v.value:.6g} vs {v.bound:.6g} at t={v.time:.6g}"
+            for v in report.violations[:3])
+    return fallback(vehicle, plan_b, reason, res)
+
+
+def fallback(vehicle: Vehicle, plan_b: BaselinePlan, reason: str,
+             res: SolveResult | None = None) -> Trajectory:
+    """The verified baseline as ``baseline_fallback``, or :class:`InfeasibleMission`."""
+    if not plan_b.as_given:
+        k = next(i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets,
+                                                       plan_b.fixed)) if f and t > g)
+        raise InfeasibleMission(
+            f"{vehicle.name}: no feasible trajectory found: the optimisation failed ({reason}) "
+            f"and the rule-based plan cannot reach waypoint {k} before t={plan_b.times[k]:.6g} s "
+            f"(asked: {plan_b.targets[k]:g} s)",
+            limit="arrival_time", value=plan_b.targets[k], bound=plan_b.times[k], leg=k - 1,
+            earliest_arrival=plan_b.times[k])
+    warnings.warn(f"{vehicle.name}: falling back to the baseline: {reason}", PlanWarning,
+                  stacklevel=3)
+    stats = None if res is None else to_stats(res)
+    return replace(plan_b.trajectory, status=Status.BASELINE_FALLBACK,
+                   message=f"baseline fallback: {reason}", solver=stats)
+
+
+def to_stats(res: SolveResult) -> Any:
+    """Solver statistics of a solve."""
+    from auvopt.trajectory import SolverStats
+
+    return SolverStats(res.solver, res.return_status, res.success, res.iterations,
+                       res.seconds, res.objective)
+
+
+_DEFAULT = Planner()
+
+
+def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objective = "energy",
+         **options: Any) -> Trajectory:
+    """Optimal trajectory through waypoints: a CasADi NLP per vehicle kind.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    waypoints : sequence of Waypoint
+        At least two; the first needs a time. Later times may be ``None`` (free); with
+        ``objective="time"`` or ``"weighted"`` the last time is ignored.
+    objective : {"energy", "time", "weighted"}
+        ``energy``: minimise ``E = integral (P + P_hotel) dt`` [J] with the given arrival
+        times. ``time``: minimise the final arrival time. ``weighted``: minimise
+        ``E + time_price * T``.
+    **options
+        :class:`~auvopt.nlp.problem.PlanOptions` fields: ``grid`` (intervals per leg,
+        default 40), ``solver`` (``"ipopt"``, ``"fatrop"``, ``"sqp-osqp"``),
+        ``time_price`` [J/s], ``yoyos`` (glider), ``max_iter``, ``tol``.
+
+    Returns
+    -------
+    Trajectory
+        ``status`` ``"optimal"`` (or ``"acceptable"``): verified NLP result whose
+        ``waypoints`` are the grid nodes; ``"baseline_fallback"``: the solver failed or its
+        result failed verification, this is the verified baseline (a
+        :class:`PlanWarning` is issued).
+
+    Raises
+    ------
+    InvalidInput
+        Malformed waypoints or options (unknown names list the known ones).
+    InfeasibleMission
+        No trajectory found and the baseline cannot satisfy the mission either.
+    """
+    return _DEFAULT.plan(vehicle, waypoints, objective, **options)

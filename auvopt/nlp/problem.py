@@ -1,0 +1,90 @@
+"""What the user asks the optimisation planner for: objective and options."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+from auvopt.errors import InvalidInput
+
+__all__ = ["Objective", "PlanOptions", "SOLVERS", "parse_objective"]
+
+#: solver back ends selectable by name
+SOLVERS = ("ipopt", "fatrop", "sqp-osqp")
+
+GRID_MIN, GRID_MAX = 4, 2000
+
+
+class Objective(str, Enum):
+    """Objective of :func:`auvopt.plan`.
+
+    ``energy``: every given arrival time is kept, minimise ``E = integral P dt``.
+    ``time``: the last arrival time is free, minimise it (earliest arrival).
+    ``weighted``: the last arrival time is free, minimise ``E + time_price * T`` [J].
+    """
+
+    ENERGY = "energy"
+    TIME = "time"
+    WEIGHTED = "weighted"
+
+
+def parse_objective(value: object) -> Objective:
+    """An :class:`Objective` from its name; unknown names list the known ones."""
+    if isinstance(value, Objective):
+        return value
+    try:
+        return Objective(str(value))
+    except ValueError:
+        raise InvalidInput(
+            f"unknown objective {value!r}; known: {[o.value for o in Objective]}"
+        ) from None
+
+
+@dataclass(frozen=True)
+class PlanOptions:
+    """Options of the optimisation planner.
+
+    Attributes
+    ----------
+    grid : int
+        Intervals per leg, in [4, 2000] (default 40). A glider leg splits them among its
+        dive/climb phases.
+    solver : str
+        ``"ipopt"`` (default), ``"fatrop"`` or ``"sqp-osqp"`` (CasADi ``sqpmethod`` with
+        OSQP as its QP engine).
+    time_price : float
+        ``lambda`` [J/s] of the weighted objective ``E + lambda*T``; must be > 0 there.
+    yoyos : int or None
+        Glider only: fly each leg as this many dive+climb pairs instead of the
+        baseline's sequence.
+    max_iter : int
+        Solver iteration limit.
+    tol : float
+        Solver convergence tolerance (IPOPT ``tol``).
+    """
+
+    grid: int = 40
+    solver: str = "ipopt"
+    time_price: float = 0.0
+    yoyos: int | None = None
+    max_iter: int = 500
+    tol: float = 1e-8
+
+    def __post_init__(self) -> None:
+        if isinstance(self.grid, bool) or not isinstance(self.grid, int):
+            raise InvalidInput(f"grid must be an integer, got {self.grid!r}")
+        if not GRID_MIN <= self.grid <= GRID_MAX:
+            raise InvalidInput(f"grid={self.grid} outside [{GRID_MIN}, {GRID_MAX}] intervals per leg")
+        if self.solver not in SOLVERS:
+            raise InvalidInput(f"unknown solver {self.solver!r}; known: {list(SOLVERS)}")
+        if not (isinstance(self.time_price, (int, float)) and math.isfinite(self.time_price)
+                and self.time_price >= 0):
+            raise InvalidInput(f"time_price must be finite and >= 0 J/s, got {self.time_price!r}")
+        if self.yoyos is not None and (isinstance(self.yoyos, bool)
+                                       or not isinstance(self.yoyos, int) or self.yoyos < 1):
+            raise InvalidInput(f"yoyos must be a positive integer or None, got {self.yoyos!r}")
+        if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, int) or self.max_iter < 1:
+            raise InvalidInput(f"max_iter must be a positive integer, got {self.max_iter!r}")
+        if not (isinstance(self.tol, (int, float)) and 0 < self.tol < 1):
+            raise InvalidInput(f"tol must be in (0, 1), got {self.tol!r}")

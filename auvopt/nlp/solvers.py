@@ -1,0 +1,150 @@
+"""Solver back ends behind one call: IPOPT, fatrop and SQP with OSQP as QP engine.
+
+Each back end turns a :class:`~auvopt.nlp.transcription.Transcription` into a CasADi
+``nlpsol`` Function once; :func:`solve` runs it and reports a :class:`SolveResult`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+
+from auvopt.nlp.transcription import Transcription
+
+__all__ = ["Bounds", "SolveResult", "build_solver", "solve"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Bounds:
+    """Numeric bounds of one NLP instance: ``lbx <= w <= ubx``, ``lbg <= g(w) <= ubg``."""
+
+    lbx: FloatArray
+    ubx: FloatArray
+    lbg: FloatArray
+    ubg: FloatArray
+
+
+@dataclass(frozen=True)
+class SolveResult:
+    """Raw outcome of one solve: primal ``w``, multipliers, and the solver's report."""
+
+    w: FloatArray
+    lam_x: FloatArray
+    lam_g: FloatArray
+    objective: float
+    return_status: str
+    success: bool
+    iterations: int
+    seconds: float
+    solver: str
+
+
+def _ipopt_options(max_iter: int, tol: float, warm: bool) -> dict[str, Any]:
+    opts: dict[str, Any] = {
+        "print_time": False,
+        "ipopt.print_level": 0,
+        "ipopt.sb": "yes",
+        "ipopt.max_iter": max_iter,
+        "ipopt.tol": tol,
+        "ipopt.acceptable_tol": max(1e-6, 100 * tol),
+        "ipopt.acceptable_iter": 5,
+        "ipopt.hessian_approximation": "exact",
+        "ipopt.linear_solver": "mumps",
+    }
+    if warm:  # re-solve from a neighbouring solution (SPEC: these settings paid off)
+        opts.update({
+            "ipopt.warm_start_init_point": "yes",
+            "ipopt.mu_init": 1e-6,
+            "ipopt.warm_start_bound_push": 1e-9,
+            "ipopt.warm_start_bound_frac": 1e-9,
+            "ipopt.warm_start_slack_bound_push": 1e-9,
+            "ipopt.warm_start_slack_bound_frac": 1e-9,
+            "ipopt.warm_start_mult_bound_push": 1e-9,
+        })
+    return opts
+
+
+def _sqp_options(max_iter: int, tol: float) -> dict[str, Any]:
+    return {
+        "print_time": False,
+        "print_header": False,
+        "print_iteration": False,
+        "print_status": False,
+        "max_iter": max_iter,
+        "tol_pr": tol,
+        "tol_du": max(tol, 1e-7),
+        "convexify_strategy": "eigen-clip",
+        "qpsol": "osqp",
+        "error_on_fail": False,
+        "qpsol_options": {
+            "error_on_fail": False,
+            "warm_start_primal": True,
+            "warm_start_dual": True,
+            "osqp": {"verbose": False, "eps_abs": 1e-10, "eps_rel": 1e-10,
+                     "max_iter": 20000, "polish": True},
+        },
+    }
+
+
+def _fatrop_options(max_iter: int, tol: float, equality: list[bool]) -> dict[str, Any]:
+    return {
+        "print_time": False,
+        "structure_detection": "auto",
+        "equality": equality,
+        "fatrop.print_level": 0,
+        "fatrop.max_iter": max_iter,
+        "fatrop.tol": tol,
+    }
+
+
+def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
+                 warm: bool = False, equality: list[bool] | None = None) -> ca.Function:
+    """The CasADi ``nlpsol`` Function of back end ``name`` for this transcription."""
+    if name == "ipopt":
+        return ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp, _ipopt_options(max_iter, tol, warm))
+    if name == "sqp-osqp":
+        return ca.nlpsol("auvopt_sqp", "sqpmethod", tr.nlp, _sqp_options(max_iter, tol))
+    if name == "fatrop":
+        if equality is None:
+            raise ValueError("fatrop needs the equality flags of the constraints")
+        return ca.nlpsol("auvopt_fatrop", "fatrop", tr.nlp,
+                         _fatrop_options(max_iter, tol, equality))
+    raise ValueError(f"unknown solver back end {name!r}")
+
+
+def solve(solver: ca.Function, name: str, w0: FloatArray, p: FloatArray, b: Bounds,
+          lam_x0: FloatArray | None = None, lam_g0: FloatArray | None = None) -> SolveResult:
+    """Run a built solver once; never raises for a solver failure (see ``success``)."""
+    args: dict[str, Any] = {"x0": w0, "p": p, "lbx": b.lbx, "ubx": b.ubx,
+                            "lbg": b.lbg, "ubg": b.ubg}
+    if lam_x0 is not None:
+        args["lam_x0"] = lam_x0
+    if lam_g0 is not None:
+        args["lam_g0"] = lam_g0
+    t0 = time.perf_counter()
+    try:
+        out = solver(**args)
+        stats = solver.stats()
+    except RuntimeError as err:  # CasADi raises RuntimeError on evaluation failures
+        return SolveResult(w0, np.zeros_like(w0), np.zeros(len(b.lbg)), float("nan"),
+                           f"error: {err}".splitlines()[0][:200], False, 0,
+                           time.perf_counter() - t0, name)
+    seconds = time.perf_counter() - t0
+    return SolveResult(
+        w=np.asarray(out["x"], dtype=float).ravel(),
+        lam_x=np.asarray(out["lam_x"], dtype=float).ravel(),
+        lam_g=np.asarray(out["lam_g"], dtype=float).ravel(),
+        objective=float(out["f"]),
+        return_status=str(stats.get("return_status", "unknown")),
+        success=bool(stats.get("success", False)),
+        iterations=int(stats.get("iter_count", 0)),
+        seconds=seconds,
+        solver=name,
+    )
