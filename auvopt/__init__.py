@@ -13,6 +13,7 @@ from auvopt.errors import (
     VerificationError,
 )
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
+from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
 from auvopt.waypoint import Waypoint, wrap_angle
 
@@ -36,5 +37,8 @@ __all__ = [
     "VerificationError",
     "Waypoint",
     "__version__",
+    "bundled_vehicles",
+    "load_bundled",
+    "load_vehicle",
     "wrap_angle",
 ]
