@@ -12,6 +12,9 @@ from auvopt.errors import (
     VehicleFileError,
     VerificationError,
 )
+from auvopt.baseline import check_path
+from auvopt.nlp.planner import Planner, PlanWarning, plan
+from auvopt.nlp.problem import Objective, PlanOptions
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
 from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
@@ -27,6 +30,10 @@ __all__ = [
     "InfeasibleMission",
     "InvalidInput",
     "Kind",
+    "Objective",
+    "PlanOptions",
+    "PlanWarning",
+    "Planner",
     "SolverError",
     "SolverStats",
     "Status",
@@ -38,7 +45,9 @@ __all__ = [
     "Waypoint",
     "__version__",
     "bundled_vehicles",
+    "check_path",
     "load_bundled",
     "load_vehicle",
+    "plan",
     "wrap_angle",
 ]
