@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -88,9 +88,11 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
     if free_last:
         fixed[-1] = False
     times = _initial_times(wps, fixed)
+    # The battery bounds the NLP's result, not its guess: the baseline may exceed it.
+    unlimited = replace(vehicle, battery_capacity=math.inf)
     for _ in range(4 * len(wps)):
         try:
-            traj = check_path(vehicle, [w.at(t) for w, t in zip(wps, times)])
+            traj = check_path(unlimited, [w.at(t) for w, t in zip(wps, times)])
             break
         except InfeasibleMission as err:
             if err.earliest_arrival is None or err.leg is None:
@@ -101,8 +103,9 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
             times[i:] = [t + shift for t in times[i:]]
     else:  # pragma: no cover - each pass fixes one leg, so this cannot run out
         raise InfeasibleMission("could not time a baseline for the mission", limit="arrival_time")
-    as_given = all(not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
-                   for w, t, f in zip(wps, times, fixed))
+    as_given = traj.energy <= vehicle.battery_capacity and all(
+        not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
+        for w, t, f in zip(wps, times, fixed))
     return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), as_given)
 
 

@@ -38,6 +38,7 @@ class Instance:
     length_scale: float
     time_scale: float
     node_times_guess: FloatArray
+    objective: Objective
 
 
 def _node_times(phases: Sequence[Phase], counts: Sequence[int], plan: BaselinePlan) -> tuple[
@@ -151,4 +152,4 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     g_lo, g_hi = m.path_bounds(vehicle)
     lbg = np.tile(np.concatenate([np.zeros(nx), g_lo]), N)
     ubg = np.tile(np.concatenate([np.zeros(nx), g_hi]), N)
-    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm)
+    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm, objective)

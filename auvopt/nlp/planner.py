@@ -133,6 +133,12 @@ def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Tran
     reason = f"{res.solver} returned '{res.return_status}'"
     if status is not None and np.all(np.isfinite(res.w)):
         traj = to_trajectory(tr, inst, vehicle, res, status)
+        if traj.energy > vehicle.battery_capacity:
+            raise InfeasibleMission(
+                f"{vehicle.name}: the optimised trajectory needs {traj.energy:.6g} J, more than "
+                f"the battery's {vehicle.battery_capacity:.6g} J (objective "
+                f"'{inst.objective.value}'; only the 'energy' objective minimises it)",
+                limit="battery", value=traj.energy, bound=vehicle.battery_capacity)
         mission = [w if fixed else w.at(None) for w, fixed in zip(wps, plan_b.fixed)]
         report = verify(vehicle, traj, mission)
         if report.passed:
@@ -146,9 +152,17 @@ def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Tran
 def fallback(vehicle: Vehicle, plan_b: BaselinePlan, reason: str,
              res: SolveResult | None = None) -> Trajectory:
     """The verified baseline as ``baseline_fallback``, or :class:`InfeasibleMission`."""
+    late = [i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets, plan_b.fixed))
+            if f and t > g]
+    if not plan_b.as_given and not late:
+        energy = plan_b.trajectory.energy
+        raise InfeasibleMission(
+            f"{vehicle.name}: no feasible trajectory found: the optimisation failed ({reason}) "
+            f"and the rule-based plan needs {energy:.6g} J, more than the battery's "
+            f"{vehicle.battery_capacity:.6g} J",
+            limit="battery", value=energy, bound=vehicle.battery_capacity)
     if not plan_b.as_given:
-        k = next(i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets,
-                                                       plan_b.fixed)) if f and t > g)
+        k = late[0]
         raise InfeasibleMission(
             f"{vehicle.name}: no feasible trajectory found: the optimisation failed ({reason}) "
             f"and the rule-based plan cannot reach waypoint {k} before t={plan_b.times[k]:.6g} s "
