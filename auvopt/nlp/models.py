@@ -67,6 +67,9 @@ class KindModel:
     path_bounds: Callable[[Vehicle], tuple[list[float], list[float]]]
     control_bounds: Callable[[Vehicle, int], tuple[list[float], list[float]]]
     attitude_bounds: Callable[[Vehicle], tuple[list[float], list[float]]]
+    #: ``u_new = u_old * (T_old/T_new)**e``: how each control scales when the same path is
+    #: flown in another time (warm starts along a sweep of arrival times)
+    time_exponents: tuple[float, ...] = ()
 
     @property
     def n_att(self) -> int:
@@ -115,6 +118,7 @@ HOVER = KindModel(
     path_bounds=lambda v: ([], []),
     control_bounds=_hover_bounds,
     attitude_bounds=lambda v: ([-INF], [INF]),
+    time_exponents=(1.0, 1.0, 1.0, 1.0),
 )
 
 
@@ -152,6 +156,7 @@ TORPEDO = KindModel(
     path_bounds=lambda v: ([-INF, -INF], [0.0, 0.0]),
     control_bounds=_torpedo_bounds,
     attitude_bounds=_torpedo_att_bounds,
+    time_exponents=(1.0, 1.0, 1.0),
 )
 
 
@@ -208,6 +213,7 @@ GLIDER = KindModel(
     path_bounds=_glider_path_bounds,
     control_bounds=_glider_bounds,
     attitude_bounds=lambda v: ([-INF], [INF]),
+    time_exponents=(0.5, 0.0, 0.0, 1.0),  # V = s^2 sqrt(2/rho)
 )
 
 MODELS: dict[Kind, KindModel] = {Kind.HOVER: HOVER, Kind.TORPEDO: TORPEDO, Kind.GLIDER: GLIDER}

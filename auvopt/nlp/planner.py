@@ -70,6 +70,10 @@ class Planner:
             self._cache.popitem(last=False)
         return b
 
+    def built_model(self, vehicle: Vehicle) -> Any:
+        """The NLP model of a vehicle's kind."""
+        return model_for(vehicle.kind)
+
     def solver(self, structure: Structure, opts: PlanOptions, warm: bool,
                equality: list[bool]) -> tuple[Transcription, ca.Function]:
         """The (cached) solver Function of a structure and back end."""

@@ -61,7 +61,7 @@ def _ipopt_options(max_iter: int, tol: float, warm: bool) -> dict[str, Any]:
     if warm:  # re-solve from a neighbouring solution (SPEC: these settings paid off)
         opts.update({
             "ipopt.warm_start_init_point": "yes",
-            "ipopt.mu_init": 1e-6,
+            "ipopt.mu_init": 1e-9,
             "ipopt.warm_start_bound_push": 1e-9,
             "ipopt.warm_start_bound_frac": 1e-9,
             "ipopt.warm_start_slack_bound_push": 1e-9,
