@@ -65,7 +65,8 @@ def _plan_leg(vehicle: Vehicle, wps: Sequence[Waypoint], i: int, yaw: float,
             name, bound = ("surface", 0.0) if z < 0 else ("max_depth", vehicle.max_depth)
             raise InfeasibleMission(
                 f"{vehicle.name}, {label}: the manoeuvre reaches depth z={z:.6g} m outside "
-                f"[0, {vehicle.max_depth:g}] m", limit=name, value=z, bound=bound, leg=i)
+                f"[0, {vehicle.max_depth:g}] m ({name})", limit=name, value=z, bound=bound,
+                leg=i)
     return res
 
 

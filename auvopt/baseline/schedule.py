@@ -119,18 +119,26 @@ def _check_timing(
         if not isinstance(p, Move) or p.duration is not None:
             continue
         d, dur = math.dist(starts[i], p.target), tm.durations[i]
-        speed = d / dur if dur > 0 else math.inf
-        if dur <= 0 or speed > p.v_max * (1 + 1e-12):
+        if dur <= 0:
+            raise InfeasibleMission(
+                f"{vehicle.name}, {label}: arrival too early: the manoeuvres before "
+                f"'{p.action}' end at or after the arrival time t={t1:g} s; earliest feasible "
+                f"arrival t={tm.earliest:.6g} s",
+                limit="arrival_time", value=t1 - t0, bound=tm.earliest - t0, leg=leg,
+                earliest_arrival=tm.earliest,
+            )
+        speed = d / dur
+        if speed > p.v_max * (1 + 1e-12):
             raise InfeasibleMission(
                 f"{vehicle.name}, {label}: arrival too early: '{p.action}' needs speed "
-                f"{speed:.6g} m/s > {p.limit} {p.v_max:.6g} m/s; earliest feasible arrival "
-                f"t={tm.earliest:.6g} s",
+                f"{speed:.6g} m/s > {p.v_max:.6g} m/s allowed by {p.limit}; earliest feasible "
+                f"arrival t={tm.earliest:.6g} s",
                 limit=p.limit, value=speed, bound=p.v_max, leg=leg, earliest_arrival=tm.earliest,
             )
         if speed < p.v_min * (1 - 1e-12):
             raise InfeasibleMission(
                 f"{vehicle.name}, {label}: arrival too late: '{p.action}' glides at "
-                f"{speed:.6g} m/s < {p.low_limit} speed {p.v_min:.6g} m/s (no steady glide); "
+                f"{speed:.6g} m/s < {p.v_min:.6g} m/s, the slowest steady glide ({p.low_limit}); "
                 f"latest feasible arrival t={tm.latest:.6g} s",
                 limit=p.low_limit, value=speed, bound=p.v_min, leg=leg,
             )
@@ -138,7 +146,7 @@ def _check_timing(
         raise InfeasibleMission(
             f"{vehicle.name}, {label}: the manoeuvres need until t={tm.earliest:.6g} s, after "
             f"the arrival time t={t1:g} s",
-            limit="arrival_time", value=tm.earliest - t0, bound=t1 - t0, leg=leg,
+            limit="arrival_time", value=t1 - t0, bound=tm.earliest - t0, leg=leg,
             earliest_arrival=tm.earliest,
         )
 
@@ -161,25 +169,29 @@ def schedule(
     tm = _timing(prims, starts, t0, t1)
     _check_timing(vehicle, prims, starts, tm, t0, t1, leg, label)
     out = LegResult(yaw=yaw, pitch=pitch)
+    slack = _REL_T * max(1.0, abs(t1))
     t = t0
     for i, p in enumerate(prims):
         dur = tm.durations[i]
-        if dur <= 0.0:
+        if dur <= 0.0 or t >= t1 - slack:  # nothing (or only rounding) left of the leg
             continue
+        # the leg ends exactly at t1, whatever the rounding of the sums of durations
+        t_end = t1 if t + dur > t1 - slack else t + dur
+        dur = t_end - t
         out.starts.append((t, starts[i], p.action))
         if isinstance(p, Hold):
-            if p.ramp < dur:
+            if t + p.ramp < t_end:
                 out.knots.append((t + p.ramp, p.yaw, p.pitch))
-            out.knots.append((t + dur, p.yaw, p.pitch))
+            out.knots.append((t_end, p.yaw, p.pitch))
         else:
             if (p.yaw, p.pitch) != (out.yaw, out.pitch):
                 out.knots.append((t, p.yaw, p.pitch))  # instantaneous attitude change
-            out.knots.append((t + dur, p.yaw, p.pitch))
+            out.knots.append((t_end, p.yaw, p.pitch))
             v = [(b - a) / dur for a, b in zip(starts[i], p.target)]
             out.energy += motion_power(vehicle, v[0], v[1], v[2]) * dur
         out.yaw, out.pitch = p.yaw, p.pitch
-        t += dur
-    if t1 - t > _REL_T * max(1.0, abs(t1)):
+        t = t_end
+    if t1 - t > slack:
         out.starts.append((t, starts[-1], "hold"))
         out.knots.append((t1, out.yaw, out.pitch))
     return out
