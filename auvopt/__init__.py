@@ -4,6 +4,7 @@ Rule-based baseline (:func:`check_path`, after Franchi et al., WNS3 2018) and an
 optimisation planner (:func:`plan`) that returns the same :class:`Trajectory` type.
 """
 
+from auvopt.baseline import check_path
 from auvopt.errors import (
     AuvoptError,
     InfeasibleMission,
@@ -12,12 +13,11 @@ from auvopt.errors import (
     VehicleFileError,
     VerificationError,
 )
-from auvopt.baseline import check_path
 from auvopt.nlp.planner import Planner, PlanWarning, plan
 from auvopt.nlp.problem import Objective, PlanOptions
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
-from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
+from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
 from auvopt.waypoint import Waypoint, wrap_angle
 
 __version__ = "0.1.0"

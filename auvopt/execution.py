@@ -54,7 +54,8 @@ def parse_engine(engine: str | Engine, scheduler: object, n_points: int) -> Engi
     try:
         e = Engine(engine)
     except ValueError:
-        raise InvalidInput(f"unknown engine {engine!r}; known: {[x.value for x in Engine]}") from None
+        known = [x.value for x in Engine]
+        raise InvalidInput(f"unknown engine {engine!r}; known: {known}") from None
     if e is Engine.AUTO:
         if scheduler is not None:
             return Engine.DASK
@@ -120,11 +121,13 @@ def _processes(tasks: Sequence[Task[R]], workers: int | None,
 def _dask(tasks: Sequence[Task[R]], scheduler: object, tick: Callable[[int], None],
           retries: int) -> list[R]:
     try:
-        from distributed import Client, as_completed as dask_completed
+        from distributed import Client
+        from distributed import as_completed as dask_completed
     except ImportError:
-        raise InvalidInput("the dask engine needs dask.distributed: pip install 'auvopt[dask]'") from None
+        raise InvalidInput(
+            "the dask engine needs dask.distributed: pip install 'auvopt[dask]'") from None
     own = not isinstance(scheduler, Client)
-    client = Client(scheduler) if own else scheduler
+    client: Any = Client(scheduler) if own else scheduler
     try:
         futures = client.map(_run, list(tasks), retries=retries, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}

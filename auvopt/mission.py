@@ -8,7 +8,7 @@ from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["validate_mission", "leg_label"]
+__all__ = ["leg_label", "validate_mission"]
 
 
 def leg_label(waypoints: Sequence[Waypoint], leg: int) -> str:
@@ -39,7 +39,8 @@ def validate_mission(
         A waypoint outside the depth envelope (``limit="max_depth"`` or ``"surface"``).
     """
     if isinstance(waypoints, (str, bytes)) or not isinstance(waypoints, Sequence):
-        raise InvalidInput(f"waypoints must be a sequence of Waypoint, got {type(waypoints).__name__}")
+        raise InvalidInput(
+            f"waypoints must be a sequence of Waypoint, got {type(waypoints).__name__}")
     wps = list(waypoints)
     if len(wps) < 2:
         raise InvalidInput(f"a mission needs at least 2 waypoints, got {len(wps)}")

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from auvopt.errors import InvalidInput
-from auvopt.execution import Engine, parse_engine, run_tasks
+from auvopt.execution import parse_engine, run_tasks
 from auvopt.nlp.planner import _options
 from auvopt.nlp.sweep import SweepPoint
 from auvopt.tradeoff import (
@@ -170,7 +170,7 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
     for key, pts in zip(owner, results):
         points[key] += pts
     fronts = {}
-    for key, (task, t0, earliest, t_opt, e_opt) in plans.items():
+    for key, (_, t0, earliest, t_opt, e_opt) in plans.items():
         veh = next(v for v in vehicles if v.name == key[0])
         start, stop = named[key[1]]
         fronts[key] = _result(veh, start, stop, points[key], t0, earliest, t_opt, e_opt)

@@ -8,9 +8,10 @@ set pitch) show their rate-limited change while the position holds still.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import NamedTuple, Sequence
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -18,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from auvopt.errors import InvalidInput
 from auvopt.waypoint import Waypoint
 
-__all__ = ["Status", "SolverStats", "GridData", "TableRow", "Trajectory"]
+__all__ = ["GridData", "SolverStats", "Status", "TableRow", "Trajectory"]
 
 FloatArray = NDArray[np.float64]
 
@@ -192,12 +193,14 @@ class Trajectory:
     @property
     def times(self) -> FloatArray:
         """Waypoint times, shape (n,) [s]."""
-        return self._times.copy()
+        out: FloatArray = self._times.copy()
+        return out
 
     @property
     def points(self) -> FloatArray:
         """Waypoint positions, shape (n, 3) [m]."""
-        return self._points.copy()
+        out: FloatArray = self._points.copy()
+        return out
 
     def _check_times(self, t: ArrayLike) -> FloatArray:
         arr = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
@@ -210,7 +213,8 @@ class Trajectory:
                 f"sample time {arr[bad][0]} outside the trajectory's span "
                 f"[{self.start_time}, {self.end_time}] s"
             )
-        return np.clip(arr, self.start_time, self.end_time)
+        out: FloatArray = np.clip(arr, self.start_time, self.end_time)
+        return out
 
     def positions(self, t: ArrayLike) -> FloatArray:
         """Positions at the times ``t`` (scalar or array inside the span).

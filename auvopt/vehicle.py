@@ -12,11 +12,11 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from enum import Enum
-from typing import Union
+from typing import Any
 
 from auvopt.errors import InvalidInput
 
-__all__ = ["Kind", "HoverParams", "TorpedoParams", "GliderParams", "Vehicle"]
+__all__ = ["GliderParams", "HoverParams", "Kind", "TorpedoParams", "Vehicle"]
 
 
 class Kind(str, Enum):
@@ -108,7 +108,7 @@ class GliderParams:
     hull_length: float
 
 
-ModelParams = Union[HoverParams, TorpedoParams, GliderParams]
+ModelParams = HoverParams | TorpedoParams | GliderParams
 
 _KIND_OF = {HoverParams: Kind.HOVER, TorpedoParams: Kind.TORPEDO, GliderParams: Kind.GLIDER}
 
@@ -182,9 +182,6 @@ class Vehicle:
                 raise InvalidInput(f"vehicle option {key} must be a number, got {value!r}")
             if math.isnan(value) or value < 0 or (math.isinf(value) and key != "battery_capacity"):
                 raise InvalidInput(f"vehicle option {key} must be finite and >= 0, got {value}")
-        model = dataclasses.replace(
-            self.model, **{k: float(v) for k, v in overrides.items() if k in specific}
-        )
-        return dataclasses.replace(
-            self, model=model, **{k: float(v) for k, v in overrides.items() if k in shared}
-        )
+        own: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in specific}
+        common: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in shared}
+        return dataclasses.replace(self, model=dataclasses.replace(self.model, **own), **common)

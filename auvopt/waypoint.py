@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from auvopt.errors import InvalidInput
 
-__all__ = ["Waypoint", "wrap_angle", "heading_between"]
+__all__ = ["Waypoint", "heading_between", "wrap_angle"]
 
 
 def _finite(name: str, value: object) -> float:

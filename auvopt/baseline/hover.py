@@ -20,7 +20,7 @@ def hover_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
     m = vehicle.model
     if not isinstance(m, HoverParams):
         raise TypeError("hover_leg needs a hover vehicle")
-    x0, y0, z0 = leg.p0
+    x0, y0, _ = leg.p0
     vertical_action = "dive" if leg.dz > 0 else "rise"
     if not leg.horizontal:
         if not leg.vertical:

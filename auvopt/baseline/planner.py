@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
-
 from auvopt.baseline.glider import glider_leg
 from auvopt.baseline.hover import hover_leg
 from auvopt.baseline.legs import Leg

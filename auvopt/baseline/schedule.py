@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Union
 
 from auvopt.energy import motion_power
 from auvopt.errors import InfeasibleMission
@@ -62,7 +61,7 @@ class Move:
     low_limit: str = "stall"
 
 
-Primitive = Union[Hold, Move]
+Primitive = Hold | Move
 
 
 @dataclass

@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -56,7 +57,7 @@ class BaselinePlan:
 
 def _initial_times(wps: Sequence[Waypoint], fixed: Sequence[bool]) -> list[float]:
     """Fill free times by path length between fixed ones (a tiny step after the last)."""
-    dist = [0.0] + [math.dist(a.position, b.position) for a, b in zip(wps, wps[1:])]
+    dist = [0.0, *(math.dist(a.position, b.position) for a, b in itertools.pairwise(wps))]
     cum = np.cumsum(dist)
     times: list[float] = [0.0] * len(wps)
     anchors = [i for i, f in enumerate(fixed) if f]

@@ -115,7 +115,7 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     u = _controls(vehicle, pos, att, h, sign)
     e_ref = max(base.energy, 1e-9)
     w_e, w_t, scale = _objective_weights(objective, time_price, e_ref, base.duration)
-    p = np.array(m.params(vehicle) + [vehicle.hotel_power, w_e, w_t, scale, L, T])
+    p = np.array([*m.params(vehicle), vehicle.hotel_power, w_e, w_t, scale, L, T])
 
     nx, N = s.nx, s.n_intervals
     X = np.column_stack([pos / L, att, (tm - t0) / T, np.append(h, h[-1]) / T])

@@ -41,7 +41,7 @@ import casadi as ca
 
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
 
-__all__ = ["KindModel", "MODELS", "model_for"]
+__all__ = ["MODELS", "KindModel", "model_for"]
 
 INF = math.inf
 

@@ -8,7 +8,7 @@ from enum import Enum
 
 from auvopt.errors import InvalidInput
 
-__all__ = ["Objective", "PlanOptions", "SOLVERS", "parse_objective"]
+__all__ = ["SOLVERS", "Objective", "PlanOptions", "parse_objective"]
 
 #: solver back ends selectable by name
 SOLVERS = ("ipopt", "fatrop", "sqp-osqp")
@@ -75,7 +75,8 @@ class PlanOptions:
         if isinstance(self.grid, bool) or not isinstance(self.grid, int):
             raise InvalidInput(f"grid must be an integer, got {self.grid!r}")
         if not GRID_MIN <= self.grid <= GRID_MAX:
-            raise InvalidInput(f"grid={self.grid} outside [{GRID_MIN}, {GRID_MAX}] intervals per leg")
+            raise InvalidInput(
+                f"grid={self.grid} outside [{GRID_MIN}, {GRID_MAX}] intervals per leg")
         if self.solver not in SOLVERS:
             raise InvalidInput(f"unknown solver {self.solver!r}; known: {list(SOLVERS)}")
         if not (isinstance(self.time_price, (int, float)) and math.isfinite(self.time_price)
@@ -84,7 +85,8 @@ class PlanOptions:
         if self.yoyos is not None and (isinstance(self.yoyos, bool)
                                        or not isinstance(self.yoyos, int) or self.yoyos < 1):
             raise InvalidInput(f"yoyos must be a positive integer or None, got {self.yoyos!r}")
-        if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, int) or self.max_iter < 1:
+        if (isinstance(self.max_iter, bool) or not isinstance(self.max_iter, int)
+                or self.max_iter < 1):
             raise InvalidInput(f"max_iter must be a positive integer, got {self.max_iter!r}")
         if not (isinstance(self.tol, (int, float)) and 0 < self.tol < 1):
             raise InvalidInput(f"tol must be in (0, 1), got {self.tol!r}")

@@ -13,7 +13,7 @@ from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
 from auvopt.vehicle import Kind, Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["to_trajectory", "label_intervals"]
+__all__ = ["label_intervals", "to_trajectory"]
 
 FloatArray = NDArray[np.float64]
 _MOVING = 1e-6   # speeds below this [m/s] count as holding position

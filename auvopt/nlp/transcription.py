@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from auvopt.nlp.models import KindModel
 
-__all__ = ["Structure", "Transcription", "COMMON_PARAMS"]
+__all__ = ["COMMON_PARAMS", "Structure", "Transcription"]
 
 #: parameters appended after the model's own
 COMMON_PARAMS = ("hotel_power", "w_energy", "w_time", "objective_scale", "length_scale",
@@ -138,7 +138,8 @@ class Transcription:
         nm = len(m.param_names)
         w_e, w_t, scale, T = p[nm + 1], p[nm + 2], p[nm + 3], p[nm + 5]
         step = self.step_function()
-        g, energy = [], 0
+        g: list[ca.SX] = []
+        energy = ca.SX(0)
         for k in range(s.n_intervals):
             xk, uk = w[self.x_slice(k)], w[self.u_slice(k)]
             x_next, e_k = step(xk, uk, p)
@@ -155,19 +156,11 @@ class Transcription:
         return int(m.path(ca.SX.sym("u", m.n_u), ca.SX.sym("p", len(m.param_names))).numel())
 
     @cached_property
-    def equality(self) -> list[bool]:
-        """Which constraints are equalities (gaps always; path as flagged by bounds)."""
-        return [True] * 0  # filled by the planner from the bounds (see solvers.equality)
-
-    @cached_property
     def energy_function(self) -> ca.Function:
         """``E(w, p)``: energy of a variable vector [J] (objective without the time term)."""
-        nlp = self.nlp
-        s, m = self.structure, self.structure.model
-        nm = len(m.param_names)
+        w, p = self.nlp["x"], self.nlp["p"]
         step = self.step_function()
-        w, p = nlp["x"], nlp["p"]
-        e = sum(step(w[self.x_slice(k)], w[self.u_slice(k)], p)[1]
-                for k in range(s.n_intervals))
-        del nm
+        e = ca.SX(0)
+        for k in range(self.structure.n_intervals):
+            e += step(w[self.x_slice(k)], w[self.u_slice(k)], p)[1]
         return ca.Function("energy", [w, p], [e])
