@@ -279,8 +279,9 @@ class Trajectory:
 
     def summary(self) -> str:
         """One line: vehicle, planner, status, duration and energy."""
+        how = self.planner if self.planner == str(self.status) else f"{self.planner}, {self.status}"
         return (
-            f"{self.vehicle} [{self.planner}, {self.status}]: {len(self.waypoints)} waypoints, "
+            f"{self.vehicle} [{how}]: {len(self.waypoints)} waypoints, "
             f"duration {self.duration:.3f} s, energy {self.energy:.3f} J"
         )
 
