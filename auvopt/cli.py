@@ -10,6 +10,8 @@ Sub-commands, each registered by one small ``_add_<name>(subparsers)`` function 
     JSON or CSV, optionally also written to files and plotted.
 ``paper``
     The scenario of Franchi et al. (WNS3 2018): baseline vs optimised for every vehicle.
+``tradeoff``
+    Energy vs arrival time of one leg (:mod:`auvopt.cli_tradeoff`).
 
 Exit status: 0 on success, 2 on a user error (any :class:`~auvopt.AuvoptError`, a bad
 command line, an unwritable file, matplotlib missing for a plot), which is reported as
@@ -29,6 +31,7 @@ from typing import TYPE_CHECKING, NoReturn, TextIO
 
 from auvopt import __version__
 from auvopt.baseline import check_path
+from auvopt.cli_tradeoff import add_tradeoff
 from auvopt.errors import AuvoptError, InvalidInput
 from auvopt.export import format_rows, to_csv, to_json, trajectory_rows
 from auvopt.nlp.planner import PlanWarning, plan
@@ -353,7 +356,8 @@ def _add_paper(subparsers: Subparsers) -> None:
 # ----------------------------------------------------------------------------------------
 # entry point
 
-_COMMANDS: tuple[Callable[[Subparsers], None], ...] = (_add_vehicles, _add_plan, _add_paper)
+_COMMANDS: tuple[Callable[[Subparsers], None], ...] = (_add_vehicles, _add_plan, _add_paper,
+                                                      add_tradeoff)
 """Sub-command registrars, in help order. A new sub-command is one more
 ``_add_<name>(subparsers)`` function (parser plus ``set_defaults(handler=...)``) here."""
 

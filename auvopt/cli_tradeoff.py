@@ -1,0 +1,104 @@
+"""``auvopt tradeoff``: the energy-vs-arrival-time front of one leg from the shell."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from auvopt.errors import InvalidInput
+from auvopt.nlp.problem import SOLVERS
+from auvopt.vehicle_file import bundled_vehicles, load_vehicle
+from auvopt.waypoint import Waypoint
+
+if TYPE_CHECKING:
+    from auvopt.cli import Subparsers
+
+__all__ = ["add_tradeoff", "parse_point", "parse_times"]
+
+
+def parse_point(spec: str) -> tuple[float, float, float]:
+    """``(x, y, z)`` [m] from ``"X,Y,Z"``."""
+    parts = spec.split(",")
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        x, y, z = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"bad position {spec!r}: expected X,Y,Z in metres"
+                                         ) from None
+    return (x, y, z)
+
+
+def parse_times(spec: str) -> list[float]:
+    """Arrival times [s]: ``A:B:N`` (N evenly spaced from A to B) or ``T1,T2,...``."""
+    try:
+        if ":" in spec:
+            a, b, n = spec.split(":")
+            count = int(n)
+            if count < 2 or not float(b) > float(a):
+                raise ValueError
+            return [float(t) for t in np.linspace(float(a), float(b), count)]
+        return [float(t) for t in spec.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"bad times {spec!r}: expected A:B:N (N >= 2 times from A to B > A) or T1,T2,..."
+        ) from None
+
+
+def _run(args: argparse.Namespace) -> int:
+    from auvopt.tradeoff import tradeoff
+
+    vehicle = load_vehicle(args.vehicle)
+    if args.plot:
+        from auvopt.plotting import figure_path, require_matplotlib
+
+        figure_path(args.plot)
+        require_matplotlib()
+    options: dict[str, Any] = {"grid": args.grid, "solver": args.solver}
+    if args.workers is not None and args.workers < 1:
+        raise InvalidInput(f"--workers must be >= 1, got {args.workers}")
+    front = tradeoff(vehicle, Waypoint(0.0, *args.start), Waypoint(None, *args.stop),
+                     arrival_times=args.times, n=args.n, engine=args.engine,
+                     workers=args.workers, scheduler=args.scheduler,
+                     progress=False if args.no_progress else None, **options)
+    print(front.format())
+    if args.csv:
+        front.to_csv(args.csv)
+        print(f"auvopt: wrote {args.csv}", file=sys.stderr)
+    if args.plot:
+        front.plot(args.plot)
+        print(f"auvopt: wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
+def add_tradeoff(subparsers: Subparsers) -> None:
+    """Register ``auvopt tradeoff``."""
+    p = subparsers.add_parser(
+        "tradeoff", help="energy vs arrival time of one leg (warm-started sweep)",
+        description="Energy-optimal trajectories of one leg for a range of arrival times, "
+                    "from the earliest feasible arrival on (start at t=0).")
+    p.add_argument("vehicle", metavar="VEHICLE",
+                   help=f"bundled vehicle ({', '.join(bundled_vehicles())}) or a .toml file")
+    p.add_argument("--from", dest="start", required=True, type=parse_point, metavar="X,Y,Z",
+                   help="start position [m] (z depth, positive down)")
+    p.add_argument("--to", dest="stop", required=True, type=parse_point, metavar="X,Y,Z",
+                   help="stop position [m]")
+    p.add_argument("--times", type=parse_times, metavar="A:B:N",
+                   help="arrival times [s]: A:B:N or T1,T2,... (default: from the earliest "
+                        "feasible arrival to 10x it)")
+    p.add_argument("--n", type=int, default=25, metavar="N",
+                   help="number of default arrival times (default 25)")
+    p.add_argument("--csv", metavar="FILE", help="write the front as CSV")
+    p.add_argument("--plot", metavar="FILE", help="draw the front (.png/.pdf/.svg)")
+    p.add_argument("--engine", choices=("auto", "serial", "processes", "dask"), default="auto",
+                   help="where the sweep runs (default: in-process for small sweeps)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="Dask scheduler address: run the sweep on that cluster")
+    p.add_argument("--workers", type=int, metavar="N", help="worker processes / chunks")
+    p.add_argument("--grid", type=int, default=40, metavar="N", help="nlp intervals per leg")
+    p.add_argument("--solver", choices=SOLVERS, default="ipopt", help="nlp back end")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(handler=_run)
