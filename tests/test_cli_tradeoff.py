@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import itertools
 
 import pytest
 
@@ -21,7 +22,7 @@ def test_tradeoff_prints_front_and_writes_files(tmp_path, capsys):
         rows = list(csv.DictReader(fh))
     assert len(rows) == 5
     energies = [float(r["energy_J"]) for r in rows]
-    assert all(a >= b * (1 - 1e-6) for a, b in zip(energies, energies[1:]))
+    assert all(a >= b * (1 - 1e-6) for a, b in itertools.pairwise(energies))
     assert png.stat().st_size > 10_000
 
 
