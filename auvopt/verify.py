@@ -740,7 +740,8 @@ def _check_attitude(vehicle: Vehicle, traj: Trajectory, tol: Tolerances,
 
 def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: _Segments, tol: Tolerances
                        ) -> list[Violation]:
-    """Torpedo with ``min_turn_radius = R > 0``: ``|r| <= |v| / R`` while moving.
+    """Torpedo with ``min_turn_radius = R > 0``: ``|r| <= |v| / R`` everywhere, so a
+    vehicle with a turn radius cannot turn on the spot (``v = 0`` forces ``r = 0``).
 
     Checked on every elementary interval between consecutive distinct waypoint and knot
     times (constant ``r`` and ``v`` there): ``|r| L <= |v| L (1 + rate_rtol) / R + angle``.
@@ -761,7 +762,7 @@ def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: _Segments, t
     rate = np.where(inside, dyaw[kc] / np.where(dkt[kc] > 0.0, dkt[kc], 1.0), 0.0)
     j = _segment_of(times, mid)
     limit = seg.speed[j] / model.min_turn_radius
-    bad = seg.moving[j] & (rate * length > limit * length * (1 + tol.rate_rtol) + tol.angle)
+    bad = rate * length > limit * length * (1 + tol.rate_rtol) + tol.angle
     return _flag("min_turn_radius", bad, rate, limit, bp[:-1],
                  lambda i: f"turn radius {seg.speed[j[i]] / max(rate[i], 1e-300):.6g} m "
                            f"< {model.min_turn_radius:.6g} m, {bp[i]:.9g} s to {bp[i + 1]:.9g} s")

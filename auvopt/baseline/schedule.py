@@ -136,9 +136,9 @@ def _check_timing(
             )
         if speed < p.v_min * (1 - 1e-12):
             raise InfeasibleMission(
-                f"{vehicle.name}, {label}: arrival too late: '{p.action}' glides at "
-                f"{speed:.6g} m/s < {p.v_min:.6g} m/s, the slowest steady glide ({p.low_limit}); "
-                f"latest feasible arrival t={tm.latest:.6g} s",
+                f"{vehicle.name}, {label}: arrival too late: '{p.action}' needs speed "
+                f"{speed:.6g} m/s < {p.v_min:.6g} m/s allowed by {p.low_limit}; latest "
+                f"feasible arrival t={tm.latest:.6g} s",
                 limit=p.low_limit, value=speed, bound=p.v_min, leg=leg,
             )
     if tm.earliest > t1 + slack:

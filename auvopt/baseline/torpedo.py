@@ -6,6 +6,7 @@ import math
 
 from auvopt.baseline.legs import Leg, ahead, rotation
 from auvopt.baseline.schedule import ANGLE_EPS, GEOM_EPS, Hold, Move, Primitive
+from auvopt.errors import InfeasibleMission
 from auvopt.vehicle import TorpedoParams, Vehicle
 
 __all__ = ["torpedo_leg"]
@@ -35,8 +36,8 @@ def torpedo_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
     if abs(p) <= mp:
         if abs(p) > ANGLE_EPS:
             prims.append(Hold("set pitch", 2 * abs(p) / q, yaw, p, abs(p) / q))
-        prims.append(Move("go straight", leg.p1, yaw, p, v_max=vehicle.max_speed))
-        return prims
+        prims.append(_go(vehicle, m, leg.p1, yaw, p))
+        return _no_spot_turns(vehicle, m, prims)
     pitch = math.copysign(mp, leg.dz)
     bottom = ahead(leg.p0, yaw, abs(leg.dz) / math.tan(mp), leg.dz)
     run = abs(leg.dz) / math.sin(mp)
@@ -49,5 +50,24 @@ def torpedo_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
                          vehicle.max_yaw_rate, 0.0)
     prims += turn
     if math.dist(bottom, leg.p1) > GEOM_EPS:
-        prims.append(Move("go straight", leg.p1, yaw, 0.0, v_max=vehicle.max_speed))
+        prims.append(_go(vehicle, m, leg.p1, yaw, 0.0))
+    return _no_spot_turns(vehicle, m, prims)
+
+
+def _go(vehicle: Vehicle, m: TorpedoParams, target: tuple[float, float, float], yaw: float,
+        pitch: float) -> Move:
+    """A flexible straight run within ``[min_speed, max_speed]``."""
+    return Move("go straight", target, yaw, pitch, v_min=m.min_speed, v_max=vehicle.max_speed,
+                low_limit="min_speed")
+
+
+def _no_spot_turns(vehicle: Vehicle, m: TorpedoParams, prims: list[Primitive]
+                   ) -> list[Primitive]:
+    """The rules turn on the spot; a vehicle with a minimum turn radius cannot."""
+    if m.min_turn_radius > 0 and any(isinstance(p, Hold) and p.action == "set yaw"
+                                     for p in prims):
+        raise InfeasibleMission(
+            f"{vehicle.name}: the rule-based plan turns on the spot, which a vehicle with "
+            f"min_turn_radius {m.min_turn_radius:g} m cannot (use the optimisation planner)",
+            limit="min_turn_radius", value=0.0, bound=m.min_turn_radius)
     return prims

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from auvopt.baseline import check_path
 from auvopt.errors import InfeasibleMission
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import Kind, Vehicle
+from auvopt.vehicle import Kind, TorpedoParams, Vehicle
 from auvopt.waypoint import Waypoint
 
 __all__ = ["BaselinePlan", "Phase", "baseline_for", "phases_of"]
@@ -89,8 +89,9 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
     if free_last:
         fixed[-1] = False
     times = _initial_times(wps, fixed)
-    # The battery bounds the NLP's result, not its guess: the baseline may exceed it.
-    unlimited = replace(vehicle, battery_capacity=math.inf)
+    # The battery, a minimum speed and a turn radius bound the NLP's result, not its guess:
+    # the guess comes from the paper's vehicle, and is a fallback only if it meets them.
+    unlimited = _paper_vehicle(vehicle)
     for _ in range(4 * len(wps)):
         try:
             traj = check_path(unlimited, [w.at(t) for w, t in zip(wps, times)])
@@ -104,10 +105,29 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
             times[i:] = [t + shift for t in times[i:]]
     else:  # pragma: no cover - each pass fixes one leg, so this cannot run out
         raise InfeasibleMission("could not time a baseline for the mission", limit="arrival_time")
-    as_given = traj.energy <= vehicle.battery_capacity and all(
+    as_given = _meets(vehicle, unlimited, traj) and all(
         not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
         for w, t, f in zip(wps, times, fixed))
     return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), as_given)
+
+
+def _paper_vehicle(vehicle: Vehicle) -> Vehicle:
+    """The vehicle without the limits the rule-based plan ignores (battery, torpedo
+    minimum speed and turn radius)."""
+    out = replace(vehicle, battery_capacity=math.inf)
+    if isinstance(out.model, TorpedoParams):
+        out = replace(out, model=replace(out.model, min_speed=0.0, min_turn_radius=0.0))
+    return out
+
+
+def _meets(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory) -> bool:
+    """Whether a baseline of the relaxed vehicle also satisfies the real one."""
+    if relaxed == vehicle:
+        return True
+    from auvopt.verify import verify
+
+    return verify(vehicle, traj, [traj.waypoints[0], traj.waypoints[-1]],
+                  allowed_pitch_jumps=traj.lumped_pitch_resets).passed
 
 
 def _targets(wps: Sequence[Waypoint], times: list[float], fixed: list[bool]) -> list[float]:
