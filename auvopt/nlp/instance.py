@@ -39,6 +39,7 @@ class Instance:
     time_scale: float
     node_times_guess: FloatArray
     objective: Objective
+    objective_scale: float
 
 
 def _node_times(phases: Sequence[Phase], counts: Sequence[int], plan: BaselinePlan) -> tuple[
@@ -152,4 +153,4 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     g_lo, g_hi = m.path_bounds(vehicle)
     lbg = np.tile(np.concatenate([np.zeros(nx), g_lo]), N)
     ubg = np.tile(np.concatenate([np.zeros(nx), g_hi]), N)
-    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm, objective)
+    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm, objective, scale)

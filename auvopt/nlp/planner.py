@@ -70,10 +70,6 @@ class Planner:
             self._cache.popitem(last=False)
         return b
 
-    def built_model(self, vehicle: Vehicle) -> Any:
-        """The NLP model of a vehicle's kind."""
-        return model_for(vehicle.kind)
-
     def solver(self, structure: Structure, opts: PlanOptions, warm: bool,
                equality: list[bool]) -> tuple[Transcription, ca.Function]:
         """The (cached) solver Function of a structure and back end."""
@@ -175,17 +171,9 @@ def fallback(vehicle: Vehicle, plan_b: BaselinePlan, reason: str,
             earliest_arrival=plan_b.times[k])
     warnings.warn(f"{vehicle.name}: falling back to the baseline: {reason}", PlanWarning,
                   stacklevel=3)
-    stats = None if res is None else to_stats(res)
     return replace(plan_b.trajectory, status=Status.BASELINE_FALLBACK,
-                   message=f"baseline fallback: {reason}", solver=stats)
-
-
-def to_stats(res: SolveResult) -> Any:
-    """Solver statistics of a solve."""
-    from auvopt.trajectory import SolverStats
-
-    return SolverStats(res.solver, res.return_status, res.success, res.iterations,
-                       res.seconds, res.objective)
+                   message=f"baseline fallback: {reason}",
+                   solver=None if res is None else res.stats())
 
 
 _DEFAULT = Planner()

@@ -9,7 +9,7 @@ from auvopt.energy import motion_power
 from auvopt.nlp.instance import Instance
 from auvopt.nlp.solvers import SolveResult
 from auvopt.nlp.transcription import Transcription
-from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
+from auvopt.trajectory import GridData, Status, Trajectory
 from auvopt.vehicle import Kind, Vehicle
 from auvopt.waypoint import Waypoint
 
@@ -79,8 +79,6 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
         control_names=m.control_names,
         phase_of_interval=s.phase_of_interval,
     )
-    stats = SolverStats(res.solver, res.return_status, res.success, res.iterations,
-                        res.seconds, res.objective)
     return Trajectory(
         waypoints=[Waypoint(float(t), *map(float, p)) for t, p in zip(times, pos)],
         actions=[*labels, "stop"],
@@ -91,5 +89,5 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
         attitude_knots=knots,
         message=f"{res.solver}: {res.return_status} after {res.iterations} iterations",
         grid=grid,
-        solver=stats,
+        solver=res.stats(),
     )

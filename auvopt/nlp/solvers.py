@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.nlp.transcription import Transcription
+from auvopt.trajectory import SolverStats
 
 __all__ = ["Bounds", "SolveResult", "build_solver", "solve"]
 
@@ -44,6 +45,11 @@ class SolveResult:
     iterations: int
     seconds: float
     solver: str
+
+    def stats(self) -> SolverStats:
+        """The part of the outcome a :class:`~auvopt.Trajectory` reports."""
+        return SolverStats(self.solver, self.return_status, self.success, self.iterations,
+                           self.seconds, self.objective)
 
 
 def _ipopt_options(max_iter: int, tol: float, warm: bool) -> dict[str, Any]:

@@ -22,10 +22,11 @@ import numpy as np
 from auvopt.errors import AuvoptError, InfeasibleMission
 from auvopt.nlp.guess import baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
+from auvopt.nlp.models import model_for
 from auvopt.nlp.planner import Planner, PlanWarning, _status_of, finish
 from auvopt.nlp.problem import Objective, PlanOptions
 from auvopt.nlp.solvers import SolveResult, solve
-from auvopt.nlp.transcription import Structure
+from auvopt.nlp.transcription import Structure, Transcription
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
@@ -74,23 +75,18 @@ class _Previous:
     inst: Instance
     res: SolveResult
 
-def _stretched(prev: _Previous, inst: Instance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _stretched(prev: _Previous, tr: Transcription, inst: Instance
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The neighbour's solution and multipliers, re-timed for ``inst``."""
-    tr_model = prev.structure.model
-
     w = prev.res.w.copy()
     ratio = prev.inst.time_scale / inst.time_scale
-    n_u = tr_model.n_u
-    nx = 3 + tr_model.n_att + 2
-    stage = nx + n_u + 1
-    n_int = prev.structure.n_intervals
-    for j, e in enumerate(tr_model.time_exponents):
+    for j, e in enumerate(prev.structure.model.time_exponents):
         if e:
-            idx = np.arange(n_int) * stage + nx + j
-            w[idx] *= ratio**e
+            w[tr.control_index[:, j]] *= ratio**e
     w = np.clip(w, inst.bounds.lbx, inst.bounds.ubx)
-    obj_ratio = prev.inst.p[-3] / inst.p[-3]  # objective_scale: COMMON_PARAMS[3]
+    obj_ratio = prev.inst.objective_scale / inst.objective_scale
     return w, prev.res.lam_x * obj_ratio, prev.res.lam_g * obj_ratio
+
 
 def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, T: float,
            opts: PlanOptions, warm: bool, warm_solver: str, prev: _Previous | None,
@@ -98,7 +94,7 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
     wps = [start, stop.at(float(start.t) + T)]  # type: ignore[arg-type]
     plan_b = baseline_for(vehicle, wps, free_last=False)
     phases = phases_of(vehicle, plan_b, opts.yoyos)
-    structure = Structure(planner.built_model(vehicle), tuple(split_intervals(phases, opts.grid)))
+    structure = Structure(model_for(vehicle.kind), tuple(split_intervals(phases, opts.grid)))
     if prev is not None and len(prev.structure.phase_intervals) == len(phases):
         structure = prev.structure  # keep one NLP along the sweep
     tr = planner.built(structure).transcription
@@ -108,7 +104,7 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
     iters, secs, used_warm = 0, 0.0, False
     res: SolveResult | None = None
     if warm and prev is not None and prev.structure == structure:
-        w0, lam_x, lam_g = _stretched(prev, inst)
+        w0, lam_x, lam_g = _stretched(prev, tr, inst)
         wopts = PlanOptions(grid=opts.grid, solver=warm_solver, max_iter=opts.max_iter,
                             tol=opts.tol, yoyos=opts.yoyos)
         _, wsolver = planner.solver(structure, wopts, True, equality)
