@@ -85,7 +85,21 @@ class InfeasibleMission(AuvoptError):
 
 
 class SolverError(AuvoptError):
-    """The optimisation failed and no verified fallback trajectory was available."""
+    """The optimisation failed and no verified fallback trajectory was available.
+
+    Raised when infeasibility is not established: the mission may be feasible, but the
+    solver found nothing from its initial guess and the rule-based plan cannot stand in.
+
+    Attributes
+    ----------
+    baseline_breaks : tuple of str
+        The limits the rule-based plan breaks (``"battery"``, ``"min_speed"``,
+        ``"min_turn_radius"``, ``"arrival_time"``), empty if none.
+    """
+
+    def __init__(self, message: str, *, baseline_breaks: tuple[str, ...] = ()) -> None:
+        self.baseline_breaks = baseline_breaks
+        super().__init__(message)
 
 
 class VerificationError(AuvoptError):

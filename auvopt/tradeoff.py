@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -212,7 +212,12 @@ def _check_times(times: Sequence[float], t0: float) -> FloatArray:
 
 def _anchors(vehicle: Vehicle, start: Waypoint, stop: Waypoint, opts: PlanOptions
              ) -> tuple[float, float | None, float | None]:
-    """Earliest arrival, and the energy-optimal arrival and energy (hotel power only)."""
+    """Earliest arrival, and the energy-optimal arrival and energy (hotel power only).
+
+    The battery does not bound the anchors: flat out may exceed it where slower points
+    fit; each point of the sweep is checked against it.
+    """
+    vehicle = replace(vehicle, battery_capacity=math.inf)
     fast = plan(vehicle, [start, stop.at(None)], objective="time", grid=opts.grid,
                 solver=opts.solver)
     earliest = float(start.t) + fast.duration  # type: ignore[arg-type]

@@ -45,7 +45,10 @@ class BaselinePlan:
         The NLP's guess of each arrival time: the given one where fixed, else the
         baseline's (scaled between the fixed neighbours).
     as_given : bool
-        The baseline meets every fixed time, so it is a valid fallback.
+        The baseline meets every fixed time and every limit, so it is a valid fallback.
+    unusable : str
+        Why it is not (``""`` when it is): ``"late"``, ``"battery"`` or the names of the
+        limits it breaks (torpedo ``min_speed``, ``min_turn_radius``).
     """
 
     trajectory: Trajectory
@@ -53,6 +56,7 @@ class BaselinePlan:
     fixed: list[bool]
     targets: list[float]
     as_given: bool
+    unusable: str = ""
 
 
 def _initial_times(wps: Sequence[Waypoint], fixed: Sequence[bool]) -> list[float]:
@@ -105,10 +109,11 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
             times[i:] = [t + shift for t in times[i:]]
     else:  # pragma: no cover - each pass fixes one leg, so this cannot run out
         raise InfeasibleMission("could not time a baseline for the mission", limit="arrival_time")
-    as_given = _meets(vehicle, unlimited, traj) and all(
-        not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
-        for w, t, f in zip(wps, times, fixed))
-    return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), as_given)
+    on_time = all(not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
+                  for w, t, f in zip(wps, times, fixed))
+    unusable = "late" if not on_time else _broken_limits(vehicle, unlimited, traj)
+    return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), not unusable,
+                        unusable)
 
 
 def _paper_vehicle(vehicle: Vehicle) -> Vehicle:
@@ -120,14 +125,15 @@ def _paper_vehicle(vehicle: Vehicle) -> Vehicle:
     return out
 
 
-def _meets(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory) -> bool:
-    """Whether a baseline of the relaxed vehicle also satisfies the real one."""
+def _broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory) -> str:
+    """The limits of the real vehicle that a baseline of the relaxed one breaks."""
     if relaxed == vehicle:
-        return True
+        return ""
     from auvopt.verify import verify
 
-    return verify(vehicle, traj, [traj.waypoints[0], traj.waypoints[-1]],
-                  allowed_pitch_jumps=traj.lumped_pitch_resets).passed
+    report = verify(vehicle, traj, [traj.waypoints[0], traj.waypoints[-1]],
+                    allowed_pitch_jumps=traj.lumped_pitch_resets)
+    return ", ".join(sorted(report.names))
 
 
 def _targets(wps: Sequence[Waypoint], times: list[float], fixed: list[bool]) -> list[float]:

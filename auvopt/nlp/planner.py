@@ -16,7 +16,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from auvopt.errors import InfeasibleMission, InvalidInput
+from auvopt.errors import AuvoptError, InfeasibleMission, InvalidInput, SolverError
 from auvopt.mission import validate_mission
 from auvopt.nlp.guess import BaselinePlan, Phase, baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
@@ -126,53 +126,104 @@ def _status_of(res: SolveResult) -> Status | None:
     return Status.OPTIMAL if res.success else None
 
 
+#: a verified NLP result may exceed a verified baseline by this much (solver tolerance)
+ENERGY_SLACK = 1e-7
+
+
 def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Transcription,
            inst: Instance, res: SolveResult) -> Trajectory:
-    """Turn a solve into a verified trajectory, or fall back to the baseline."""
+    """Turn a solve into a verified trajectory, or fall back to the baseline.
+
+    The NLP's result is returned when the solver converged, its node times increase, it
+    passes :func:`~auvopt.verify.verify`, and (objective ``energy``) it costs no more than
+    a valid baseline (``E <= E_baseline (1 + ENERGY_SLACK)``: a local optimum above the
+    baseline is not returned). Otherwise the baseline is, as ``baseline_fallback``.
+    """
     status = _status_of(res)
     reason = f"{res.solver} returned '{res.return_status}'"
     if status is not None and np.all(np.isfinite(res.w)):
         traj = to_trajectory(tr, inst, vehicle, res, status)
+        if traj is None:
+            return fallback(vehicle, wps, plan_b, f"{reason} with non-increasing node times",
+                            res)
         if traj.energy > vehicle.battery_capacity:
-            raise InfeasibleMission(
-                f"{vehicle.name}: the optimised trajectory needs {traj.energy:.6g} J, more than "
-                f"the battery's {vehicle.battery_capacity:.6g} J (objective "
-                f"'{inst.objective.value}'; only the 'energy' objective minimises it)",
-                limit="battery", value=traj.energy, bound=vehicle.battery_capacity)
+            _over_battery(vehicle, traj.energy, inst.objective)
         mission = [w if fixed else w.at(None) for w, fixed in zip(wps, plan_b.fixed)]
         report = verify(vehicle, traj, mission)
-        if report.passed:
+        base_e = plan_b.trajectory.energy
+        if report.passed and (inst.objective is not Objective.ENERGY or not plan_b.as_given
+                              or traj.energy <= base_e * (1 + ENERGY_SLACK)):
             return traj
-        reason = f"{reason} but the result failed verification: " + "; ".join(
-            f"{v.name} {v.value:.6g} vs {v.bound:.6g} at t={v.time:.6g}"
-            for v in report.violations[:3])
-    return fallback(vehicle, plan_b, reason, res)
+        if report.passed:
+            reason = (f"{reason} at a local optimum of {traj.energy:.6g} J, above the "
+                      f"rule-based plan's {base_e:.6g} J")
+        else:
+            reason = f"{reason} but the result failed verification: " + "; ".join(
+                f"{v.name} {v.value:.6g} vs {v.bound:.6g} at t={v.time:.6g}"
+                for v in report.violations[:3])
+    return fallback(vehicle, wps, plan_b, reason, res)
 
 
-def fallback(vehicle: Vehicle, plan_b: BaselinePlan, reason: str,
+def _over_battery(vehicle: Vehicle, energy: float, objective: Objective) -> None:
+    """The optimum needs more than the battery: infeasible when it is the least energy."""
+    msg = (f"{vehicle.name}: the optimised trajectory needs {energy:.6g} J, more than the "
+           f"battery's {vehicle.battery_capacity:.6g} J")
+    if objective is Objective.ENERGY:
+        raise InfeasibleMission(msg + " (least-energy trajectory)", limit="battery",
+                                value=energy, bound=vehicle.battery_capacity)
+    raise SolverError(msg + f" (objective '{objective.value}' has no energy cap; a slower "
+                      "trajectory may fit: try objective='energy' or 'weighted')",
+                      baseline_breaks=("battery",))
+
+
+def _nlp_earliest(vehicle: Vehicle, wps: Sequence[Waypoint], k: int) -> float | None:
+    """Earliest arrival at waypoint ``k`` by the time-optimal NLP (None if it fails)."""
+    try:
+        fast = _DEFAULT.plan(vehicle, [*wps[:k], wps[k].at(None)], objective="time")
+    except AuvoptError:
+        return None
+    return fast.end_time if fast.status is not Status.BASELINE_FALLBACK else None
+
+
+def fallback(vehicle: Vehicle, wps: Sequence[Waypoint], plan_b: BaselinePlan, reason: str,
              res: SolveResult | None = None) -> Trajectory:
-    """The verified baseline as ``baseline_fallback``, or :class:`InfeasibleMission`."""
-    late = [i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets, plan_b.fixed))
-            if f and t > g]
-    if not plan_b.as_given and not late:
-        energy = plan_b.trajectory.energy
+    """The verified baseline as ``baseline_fallback`` when it satisfies the mission.
+
+    Otherwise :class:`InfeasibleMission` where infeasibility is shown (an arrival before
+    the time-optimal NLP's earliest), else :class:`SolverError` naming what the
+    rule-based plan breaks.
+    """
+    base = plan_b.trajectory
+    if plan_b.unusable == "late":
+        k = next(i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets,
+                                                       plan_b.fixed)) if f and t > g)
+        nlp_earliest = _nlp_earliest(vehicle, wps, k)
+        if nlp_earliest is None or nlp_earliest <= plan_b.targets[k] * (1 + 1e-9):
+            found = ("the time-optimal trajectory failed too" if nlp_earliest is None else
+                     f"the time-optimal trajectory reaches waypoint {k} at "
+                     f"t={nlp_earliest:.6g} s, before the asked t={plan_b.targets[k]:g} s")
+            raise SolverError(
+                f"{vehicle.name}: the optimisation failed ({reason}) and the rule-based plan "
+                f"cannot stand in (it reaches waypoint {k} at t={plan_b.times[k]:.6g} s); "
+                f"{found}; try more iterations (max_iter), another solver or grid",
+                baseline_breaks=("arrival_time",))
         raise InfeasibleMission(
-            f"{vehicle.name}: no feasible trajectory found: the optimisation failed ({reason}) "
-            f"and the rule-based plan needs {energy:.6g} J, more than the battery's "
-            f"{vehicle.battery_capacity:.6g} J",
-            limit="battery", value=energy, bound=vehicle.battery_capacity)
-    if not plan_b.as_given:
-        k = late[0]
-        raise InfeasibleMission(
-            f"{vehicle.name}: no feasible trajectory found: the optimisation failed ({reason}) "
-            f"and the rule-based plan cannot reach waypoint {k} before t={plan_b.times[k]:.6g} s "
-            f"(asked: {plan_b.targets[k]:g} s)",
-            limit="arrival_time", value=plan_b.targets[k], bound=plan_b.times[k], leg=k - 1,
-            earliest_arrival=plan_b.times[k])
+            f"{vehicle.name}: no feasible trajectory: waypoint {k} is asked for at "
+            f"t={plan_b.targets[k]:g} s, the earliest feasible arrival (time-optimal "
+            f"trajectory) is t={nlp_earliest:.6g} s",
+            limit="arrival_time", value=plan_b.targets[k], bound=nlp_earliest, leg=k - 1,
+            earliest_arrival=nlp_earliest)
+    if plan_b.unusable:
+        breaks = tuple(plan_b.unusable.split(", "))
+        detail = (f"needs {base.energy:.6g} J of a {vehicle.battery_capacity:.6g} J battery"
+                  if "battery" in breaks else "")
+        raise SolverError(
+            f"{vehicle.name}: no trajectory found: the optimisation failed ({reason}) and the "
+            f"rule-based plan breaks {plan_b.unusable} {detail}".rstrip(),
+            baseline_breaks=breaks)
     warnings.warn(f"{vehicle.name}: falling back to the baseline: {reason}", PlanWarning,
                   stacklevel=3)
-    return replace(plan_b.trajectory, status=Status.BASELINE_FALLBACK,
-                   message=f"baseline fallback: {reason}",
+    return replace(base, status=Status.BASELINE_FALLBACK, message=f"baseline fallback: {reason}",
                    solver=None if res is None else res.stats())
 
 

@@ -42,8 +42,9 @@ def _glider_labels(vel: FloatArray) -> list[str]:
 
 
 def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: SolveResult,
-                  status: Status) -> Trajectory:
-    """Unscale the solution, clip rounding-level bound violations and build the result.
+                  status: Status) -> Trajectory | None:
+    """Unscale the solution, clip rounding-level bound violations and build the result;
+    None when the node times do not increase (a phase shrunk to nothing past its bound).
 
     Energy is recomputed from the chords, ``sum_k h_k P(v_k) + P_hotel T``, with the
     numpy power model (:func:`auvopt.energy.motion_power`).
@@ -57,6 +58,8 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     times = inst.t0 + X[:, 3 + na] * T
     att = X[:, 3:3 + na]
     h = np.diff(times)
+    if not np.all(h > 0):
+        return None
     vel = np.diff(pos, axis=0) / h[:, None]
     energy = sum(motion_power(vehicle, *v) * dt for v, dt in zip(vel, h))
     energy += vehicle.hotel_power * float(times[-1] - times[0])

@@ -137,12 +137,16 @@ def solve(solver: ca.Function, name: str, w0: FloatArray, p: FloatArray, b: Boun
     t0 = time.perf_counter()
     try:
         out = solver(**args)
-        stats = solver.stats()
     except RuntimeError as err:  # CasADi raises RuntimeError on evaluation failures
         return SolveResult(w0, np.zeros_like(w0), np.zeros(len(b.lbg)), float("nan"),
                            f"error: {err}".splitlines()[0][:200], False, 0,
                            time.perf_counter() - t0, name)
     seconds = time.perf_counter() - t0
+    try:
+        stats = solver.stats()
+    except RuntimeError:  # sqpmethod's stats fail when its QP step failed: say so
+        stats = {"return_status": "no status (the solver's QP step failed)",
+                 "success": False, "iter_count": 0}
     return SolveResult(
         w=np.asarray(out["x"], dtype=float).ravel(),
         lam_x=np.asarray(out["lam_x"], dtype=float).ravel(),
