@@ -15,6 +15,7 @@ from auvopt.errors import (
 )
 from auvopt.nlp.planner import Planner, PlanWarning, plan
 from auvopt.nlp.problem import Objective, PlanOptions
+from auvopt.thinning import thin
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
 from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
@@ -49,5 +50,6 @@ __all__ = [
     "load_bundled",
     "load_vehicle",
     "plan",
+    "thin",
     "wrap_angle",
 ]

@@ -36,8 +36,10 @@ from auvopt.errors import AuvoptError, InvalidInput
 from auvopt.export import format_rows, to_csv, to_json, trajectory_rows
 from auvopt.nlp.planner import PlanWarning, plan
 from auvopt.nlp.problem import SOLVERS, Objective
+from auvopt.ns3 import write_waypoints
 from auvopt.paper import run_paper
 from auvopt.plotting import MISSING_MATPLOTLIB, figure_path, plot_xz, require_matplotlib
+from auvopt.thinning import thin
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import GliderParams, HoverParams, TorpedoParams, Vehicle
 from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
@@ -258,7 +260,7 @@ def _render(traj: Trajectory, vehicle: Vehicle, fmt: str) -> str:
 
 
 def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace) -> None:
-    """The ``--csv``, ``--json`` and ``--plot`` files; each noted on stderr."""
+    """The ``--csv``, ``--json``, ``--plot`` and ``--ns3`` files; each noted on stderr."""
     if args.csv:
         to_csv(traj, args.csv, vehicle)
     if args.json:
@@ -266,7 +268,9 @@ def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace) -
             stream.write(to_json(traj, vehicle) + "\n")
     if args.plot:
         plot_xz({vehicle.name: [traj]}, args.plot)
-    for path in (args.csv, args.json, args.plot):
+    if args.ns3:
+        write_waypoints(traj, args.ns3)
+    for path in (args.csv, args.json, args.plot, args.ns3):
         if path:
             print(f"{PROG}: wrote {path}", file=sys.stderr)
 
@@ -278,6 +282,10 @@ def _run_plan(args: argparse.Namespace) -> int:
         figure_path(args.plot)
         require_matplotlib()
     traj = _make_plan(vehicle, args)
+    if args.thin is not None:
+        # the baseline records no user waypoints: keep them by time (the NLP's grid does)
+        keep = [w.t for w in args.waypoint] if args.planner == "baseline" else []
+        traj = thin(traj, args.thin, keep_times=[t for t in keep if t is not None])
     _write_files(traj, vehicle, args)
     print(_render(traj, vehicle, args.format), end="")
     return EXIT_OK
@@ -307,6 +315,11 @@ def _add_plan(subparsers: Subparsers) -> None:
     p.add_argument("--csv", metavar="FILE", help="also write the rows as CSV")
     p.add_argument("--json", metavar="FILE", help="also write the result as JSON")
     p.add_argument("--plot", metavar="FILE", help="also draw the x-z path (.png/.pdf/.svg)")
+    p.add_argument("--thin", type=float, metavar="TOL",
+                   help="keep the fewest waypoints within TOL metres of the plan at every "
+                        "time (for everything printed and written)")
+    p.add_argument("--ns3", metavar="FILE",
+                   help="also write an ns-3 waypoint file ('time x y z' per line, z depth)")
     p.set_defaults(handler=_run_plan)
 
 

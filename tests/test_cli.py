@@ -364,3 +364,22 @@ def test_cli_import_does_not_load_matplotlib(tmp_path: Path) -> None:
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           cwd=tmp_path, env=subprocess_env(), timeout=120, check=True)
     assert proc.stdout.strip() == "False"
+
+
+def test_plan_thin_and_ns3_export(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from auvopt.ns3 import load_waypoints
+
+    f = tmp_path / "wp.txt"
+    code = cli.main(["plan", "typhoon", "-w", "0,0,0,10", "-w", "200,100,0,10", "--planner", "nlp",
+                 "--thin", "0.01", "--ns3", str(f)])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert len(load_waypoints(f)) == 2
+    assert f"wrote {f}" in err
+
+
+def test_plan_negative_thin_tolerance_is_one_line_error(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    code = cli.main(["plan", "typhoon", "-w", "0,0,0,10", "-w", "200,100,0,10", "--thin", "-1"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "tolerance" in err[0]
