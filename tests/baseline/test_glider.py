@@ -6,9 +6,10 @@ from __future__ import annotations
 import math
 
 import pytest
-from baseline_handcalc import SEAGLIDER, glide_buoyancy_spec, glide_energy_spec, stall_speed_spec
 
 from auvopt import Waypoint
+
+from .baseline_handcalc import SEAGLIDER, glide_buoyancy_spec, glide_energy_spec, stall_speed_spec
 
 W = Waypoint  # short alias for the many waypoint literals
 

@@ -5,9 +5,10 @@ from __future__ import annotations
 import math
 
 import pytest
-from baseline_handcalc import MARTA, TYPHOON
 
 from auvopt import Waypoint
+
+from .baseline_handcalc import MARTA, TYPHOON
 
 W = Waypoint  # short alias for the many waypoint literals
 

@@ -7,10 +7,11 @@ from __future__ import annotations
 import math
 
 import pytest
-from baseline_handcalc import SEAGLIDER, glide_buoyancy_spec, stall_speed_spec
 
 from auvopt import AuvoptError, InfeasibleMission, InvalidInput, Waypoint
 from auvopt.baseline import check_path, leg_earliest_arrival
+
+from .baseline_handcalc import SEAGLIDER, glide_buoyancy_spec, stall_speed_spec
 
 W = Waypoint  # short alias for the many waypoint literals
 

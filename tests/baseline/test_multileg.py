@@ -8,9 +8,10 @@ import itertools
 import math
 
 import pytest
-from baseline_handcalc import REMUS, SEAGLIDER, glide_energy_spec, wrap
 
 from auvopt import Waypoint
+
+from .baseline_handcalc import REMUS, SEAGLIDER, glide_energy_spec, wrap
 
 W = Waypoint  # short alias for the many waypoint literals
 

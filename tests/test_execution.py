@@ -1,0 +1,198 @@
+"""Tests of :mod:`auvopt.execution`: engine names and fault isolation of ``run_tasks``.
+
+The tasks here are dummies (no solver): each returns one tuple per point, and a failure
+must be reported per point through ``task.failed(message)`` while every other task's
+result survives, in task order, on every engine. The classes are top-level in this
+module so that the ``processes`` engine (``spawn`` context) and Dask workers can import
+them by reference (pytest puts ``tests/`` on ``sys.path``, which spawned children inherit).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import pytest
+
+from auvopt import InvalidInput
+from auvopt.execution import AUTO_PROCESS_POINTS, Engine, parse_engine, run_tasks
+
+Point = tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class DummyTask:
+    """``points`` results ``("ok", index, j)``; ``mode`` ``raise`` raises in ``run()``,
+    ``exit`` kills the process running it (``os._exit(1)``)."""
+
+    index: int
+    mode: str = "ok"
+    delay: float = 0.0
+    points: int = 2
+
+    @property
+    def size(self) -> int:
+        return self.points
+
+    def run(self) -> list[Point]:
+        time.sleep(self.delay)
+        if self.mode == "raise":
+            raise RuntimeError(f"injected failure in task {self.index}")
+        if self.mode == "exit":
+            os._exit(1)
+        return [("ok", self.index, j) for j in range(self.points)]
+
+    def failed(self, message: str) -> list[Point]:
+        return [("failed", self.index, message) for _ in range(self.points)]
+
+
+def expected(tasks: list[DummyTask], bad: set[int]) -> list[list[tuple[str, int]]]:
+    """(state, index) per point: the injected tasks failed, the others ran."""
+    return [[("failed" if t.index in bad else "ok", t.index)] * t.points for t in tasks]
+
+
+def summary(results: list[list[Point]]) -> list[list[tuple[str, int]]]:
+    return [[(p[0], p[1]) for p in chunk] for chunk in results]
+
+
+def with_fault(mode: str, delay: float = 0.0) -> list[DummyTask]:
+    """Six tasks, the third one faulty; the first takes ``delay`` [s], some later ones
+    take a while."""
+    return [DummyTask(0, delay=delay), DummyTask(1), DummyTask(2, mode),
+            DummyTask(3, delay=0.6), DummyTask(4, delay=0.3), DummyTask(5, points=3)]
+
+
+# ---------------------------------------------------------------------------------------
+# engine names
+
+
+@pytest.mark.parametrize("name", ["serial", "processes"])
+def test_explicit_engine_names(name):
+    assert parse_engine(name, None, 10) is Engine(name)
+    assert parse_engine(Engine(name), None, 10_000) is Engine(name)
+
+
+def test_auto_engine():
+    assert parse_engine("auto", None, AUTO_PROCESS_POINTS - 1) is Engine.SERIAL
+    assert parse_engine("auto", None, AUTO_PROCESS_POINTS) is Engine.PROCESSES
+    assert parse_engine("auto", "tcp://127.0.0.1:8786", 1) is Engine.DASK
+    assert parse_engine("dask", "tcp://127.0.0.1:8786", 1) is Engine.DASK
+
+
+@pytest.mark.parametrize("name", ["thread", "Serial", "", "mpi", None])
+def test_unknown_engine_is_invalid_input(name):
+    with pytest.raises(InvalidInput, match="unknown engine") as err:
+        parse_engine(name, None, 10)
+    for known in ("serial", "processes", "dask"):
+        assert known in str(err.value)
+
+
+def test_dask_engine_needs_a_scheduler():
+    with pytest.raises(InvalidInput, match="scheduler"):
+        parse_engine("dask", None, 10)
+
+
+# ---------------------------------------------------------------------------------------
+# order and fault isolation, serial and local processes
+
+
+def test_serial_keeps_task_order():
+    tasks = [DummyTask(i, points=i + 1) for i in range(4)]
+    assert summary(run_tasks(tasks, Engine.SERIAL)) == expected(tasks, set())
+
+
+def test_raising_task_is_reported_per_point_processes():
+    # the first task finishes after the later ones: results still come back in task order
+    tasks = with_fault("raise", delay=0.8)
+    out = run_tasks(tasks, Engine.PROCESSES, workers=2)
+    assert summary(out) == expected(tasks, {2})
+    assert all("injected failure in task 2" in p[2] for p in out[2])
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "library bug: the serial engine lets an exception from task.run() escape run_tasks, "
+    "losing every other task's result, while the processes and dask engines report the "
+    "failed task per point through task.failed() (execution._serial has no try/except)"))
+def test_raising_task_is_reported_per_point_serial():
+    tasks = with_fault("raise")
+    out = run_tasks(tasks, Engine.SERIAL)
+    assert summary(out) == expected(tasks, {2})
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "library bug: when one task kills its worker process (os._exit) the "
+    "ProcessPoolExecutor breaks and every task still running or queued fails with "
+    "BrokenProcessPool, so healthy tasks are reported as failed; execution._processes "
+    "should resubmit them to a fresh pool and fail only the task that killed its worker"))
+def test_killed_worker_fails_only_its_own_task_processes():
+    tasks = with_fault("exit", delay=0.2)
+    out = run_tasks(tasks, Engine.PROCESSES, workers=2)
+    assert summary(out) == expected(tasks, {2})
+
+
+def test_killed_worker_results_done_before_it_survive_processes():
+    """What does hold today: with one worker, the tasks finished before the crash keep
+    their results, and the task that killed the worker is reported per point (no
+    exception escapes run_tasks)."""
+    tasks = [DummyTask(0), DummyTask(1, points=1), DummyTask(2), DummyTask(3, "exit")]
+    out = run_tasks(tasks, Engine.PROCESSES, workers=1)
+    assert summary(out) == expected(tasks, {3})
+    assert "worker failed" in out[3][0][2]
+
+
+def test_progress_bar_counts_points(capsys):
+    pytest.importorskip("tqdm")
+    tasks = [DummyTask(0), DummyTask(1, points=3)]
+    run_tasks(tasks, Engine.SERIAL, progress=True, desc="dummy")
+    err = capsys.readouterr().err
+    assert "dummy" in err
+    assert "5/5" in err
+
+
+# ---------------------------------------------------------------------------------------
+# dask (a loopback LocalCluster of two single-threaded worker processes)
+
+
+@pytest.fixture(scope="module")
+def cluster() -> Iterator[Any]:
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cl:
+        yield cl
+
+
+@pytest.mark.dask
+def test_dask_keeps_task_order(cluster):
+    tasks = [DummyTask(0, delay=0.5), DummyTask(1), DummyTask(2, points=1)]
+    out = run_tasks(tasks, Engine.DASK, scheduler=cluster.scheduler_address)
+    assert summary(out) == expected(tasks, set())
+
+
+@pytest.mark.dask
+def test_raising_task_is_reported_per_point_dask(cluster):
+    tasks = with_fault("raise")
+    out = run_tasks(tasks, Engine.DASK, scheduler=cluster.scheduler_address, retries=1)
+    assert summary(out) == expected(tasks, {2})
+    assert "injected failure in task 2" in out[2][0][2]
+
+
+@pytest.mark.dask
+def test_killed_worker_is_reported_per_point_dask(cluster):
+    """A task that kills every worker it lands on ends as ``failed`` per point and
+    ``run_tasks`` returns normally, in task order. Dask itself decides when to give up
+    (``distributed.scheduler.allowed-failures``): a healthy task that happened to be
+    queued on a dying worker can be given up with it, so only the faulty task's outcome
+    and the shape of the result are asserted here."""
+    distributed = pytest.importorskip("distributed")
+    tasks = with_fault("exit", delay=0.2)
+    with distributed.Client(cluster) as client:  # a connected client works as well
+        out = run_tasks(tasks, Engine.DASK, scheduler=client, retries=0)
+        assert client.status == "running"  # run_tasks leaves a caller's client open
+    assert [len(r) for r in out] == [t.points for t in tasks]
+    assert [(p[0], p[1]) for p in out[2]] == [("failed", 2)] * tasks[2].points
+    assert "KilledWorker" in out[2][0][2]
+    for task, chunk in zip(tasks, out):
+        assert all(p[1] == task.index for p in chunk)
