@@ -5,6 +5,7 @@ optimisation planner (:func:`plan`) that returns the same :class:`Trajectory` ty
 """
 
 from auvopt.baseline import check_path
+from auvopt.battery import Endurance, endurance
 from auvopt.errors import (
     AuvoptError,
     InfeasibleMission,
@@ -13,8 +14,10 @@ from auvopt.errors import (
     VehicleFileError,
     VerificationError,
 )
+from auvopt.fronts import TradeoffResult, tradeoff
 from auvopt.nlp.planner import Planner, PlanWarning, plan
 from auvopt.nlp.problem import Objective, PlanOptions
+from auvopt.studies import StudyResult, study
 from auvopt.thinning import thin
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
 from auvopt.vehicle import GliderParams, HoverParams, Kind, TorpedoParams, Vehicle
@@ -25,6 +28,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AuvoptError",
+    "Endurance",
     "GliderParams",
     "GridData",
     "HoverParams",
@@ -38,7 +42,9 @@ __all__ = [
     "SolverError",
     "SolverStats",
     "Status",
+    "StudyResult",
     "TorpedoParams",
+    "TradeoffResult",
     "Trajectory",
     "Vehicle",
     "VehicleFileError",
@@ -47,9 +53,12 @@ __all__ = [
     "__version__",
     "bundled_vehicles",
     "check_path",
+    "endurance",
     "load_bundled",
     "load_vehicle",
     "plan",
+    "study",
     "thin",
+    "tradeoff",
     "wrap_angle",
 ]

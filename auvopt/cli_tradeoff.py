@@ -49,7 +49,7 @@ def parse_times(spec: str) -> list[float]:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from auvopt.tradeoff import tradeoff
+    from auvopt.fronts import tradeoff
 
     vehicle = load_vehicle(args.vehicle)
     if args.plot:

@@ -12,6 +12,7 @@ import multiprocessing
 import sys
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from enum import Enum
 from typing import Any, Generic, Protocol, TypeVar
 
@@ -94,26 +95,51 @@ def _run(task: Task[R]) -> R:
     return task.run()
 
 
+def _failed(task: Task[R], err: BaseException, where: str) -> R:
+    return task.failed(f"{where} failed: {type(err).__name__}: {err}")
+
+
 def _serial(tasks: Sequence[Task[R]], tick: Callable[[int], None]) -> list[R]:
     out = []
     for t in tasks:
-        out.append(t.run())
+        try:
+            out.append(t.run())
+        except Exception as err:  # one failing task is reported, the others still run
+            out.append(_failed(t, err, "task"))
         tick(t.size)
     return out
 
 
-def _processes(tasks: Sequence[Task[R]], workers: int | None,
-               tick: Callable[[int], None]) -> list[R]:
-    out: list[R | None] = [None] * len(tasks)
+def _pool_round(tasks: Sequence[Task[R]], todo: Sequence[int], workers: int | None,
+                out: list[R | None], tick: Callable[[int], None]) -> list[int]:
+    """Run tasks ``todo`` in one pool; returns those lost to a broken pool (not run)."""
     ctx = multiprocessing.get_context("spawn")  # no fork of a process holding solver threads
+    lost: list[int] = []
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        futures = {pool.submit(_run, t): i for i, t in enumerate(tasks)}
+        futures = {pool.submit(_run, tasks[i]): i for i in todo}
         for fut in as_completed(futures):
             i = futures[fut]
             try:
                 out[i] = fut.result()
-            except Exception as err:  # a dead worker: report its points, keep the rest
-                out[i] = tasks[i].failed(f"worker failed: {type(err).__name__}: {err}")
+            except BrokenProcessPool:  # some worker died: which task killed it is unknown
+                lost.append(i)
+                continue
+            except Exception as err:  # the task itself raised
+                out[i] = _failed(tasks[i], err, "task")
+            tick(tasks[i].size)
+    return lost
+
+
+def _processes(tasks: Sequence[Task[R]], workers: int | None,
+               tick: Callable[[int], None]) -> list[R]:
+    """Local worker processes. When a worker dies, the pool breaks and takes every pending
+    task with it; those are re-run each in a pool of its own, so only the task that kills
+    its worker is reported failed."""
+    out: list[R | None] = [None] * len(tasks)
+    lost = _pool_round(tasks, range(len(tasks)), workers, out, tick)
+    for i in lost:
+        if _pool_round(tasks, [i], 1, out, tick):
+            out[i] = tasks[i].failed("worker failed: its process died while running this task")
             tick(tasks[i].size)
     return [r for r in out if r is not None]
 

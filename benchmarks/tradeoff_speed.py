@@ -3,7 +3,7 @@
 
 Part 1 (sweep): the paper's Remus leg, (0,0,0) at t=0 -> (15,0,40), at N arrival times
 geometrically spaced from just after the earliest feasible arrival to 10x it, solved by
-``auvopt.tradeoff.tradeoff`` three ways in one run:
+``auvopt.fronts.tradeoff`` three ways in one run:
 
 - ``warm-ipopt``: each point warm-started from its neighbour (IPOPT warm start),
 - ``cold``: every point solved from its own baseline guess (``warm=False``),
@@ -16,7 +16,7 @@ whole ``tradeoff()`` call (including its earliest-arrival anchor solve, baseline
 verification of every point); solver time is the sum of the per-point solver seconds.
 
 Part 2 (study): vehicles x missions x times (default 4 x 5 x 50 = 1000 points) with
-``auvopt.study.study``, serially, on local worker processes (``engine="processes"``)
+``auvopt.studies.study``, serially, on local worker processes (``engine="processes"``)
 and on a Dask ``LocalCluster`` (loopback, single-threaded worker processes), reporting
 wall times, speed-ups over serial and whether every engine gave the serial results.
 
@@ -50,8 +50,8 @@ import numpy as np
 
 import auvopt
 from auvopt import Waypoint
-from auvopt.study import StudyResult, study
-from auvopt.tradeoff import TradeoffResult, tradeoff
+from auvopt.studies import StudyResult, study
+from auvopt.fronts import TradeoffResult, tradeoff
 from auvopt.verify import verify
 
 HERE = Path(__file__).resolve().parent

@@ -112,21 +112,12 @@ def test_raising_task_is_reported_per_point_processes():
     assert all("injected failure in task 2" in p[2] for p in out[2])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: the serial engine lets an exception from task.run() escape run_tasks, "
-    "losing every other task's result, while the processes and dask engines report the "
-    "failed task per point through task.failed() (execution._serial has no try/except)"))
 def test_raising_task_is_reported_per_point_serial():
     tasks = with_fault("raise")
     out = run_tasks(tasks, Engine.SERIAL)
     assert summary(out) == expected(tasks, {2})
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: when one task kills its worker process (os._exit) the "
-    "ProcessPoolExecutor breaks and every task still running or queued fails with "
-    "BrokenProcessPool, so healthy tasks are reported as failed; execution._processes "
-    "should resubmit them to a fresh pool and fail only the task that killed its worker"))
 def test_killed_worker_fails_only_its_own_task_processes():
     tasks = with_fault("exit", delay=0.2)
     out = run_tasks(tasks, Engine.PROCESSES, workers=2)

@@ -1,4 +1,4 @@
-"""Tests of :func:`auvopt.study.study` (issue #4): fronts of vehicles x missions, and the
+"""Tests of :func:`auvopt.studies.study` (issue #4): fronts of vehicles x missions, and the
 equality of its results on every engine (serial, local processes, a Dask cluster).
 
 A small study: Remus, Typhoon and SeaGlider on the paper's leg and on a 100 m straight
@@ -24,8 +24,8 @@ import pytest
 
 import auvopt
 from auvopt import InvalidInput, Waypoint
-from auvopt.study import StudyResult, study
-from auvopt.tradeoff import CSV_COLUMNS, TradeoffResult, tradeoff
+from auvopt.fronts import CSV_COLUMNS, TradeoffResult, tradeoff
+from auvopt.studies import StudyResult, study
 
 REPO = Path(__file__).resolve().parent.parent
 NLP_OK = ("optimal", "acceptable")
@@ -186,11 +186,6 @@ def test_bad_arguments_raise_invalid_input(args, kwargs, needle):
         study(vehs, missions, **options)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: study() keys its fronts by vehicle.name, so two vehicles with the same "
-    "name (e.g. Remus with and without hotel power, from with_options) silently collapse "
-    "into one front (the last one wins); expected both fronts, or InvalidInput naming "
-    "the duplicate"))
 def test_vehicles_with_the_same_name_are_not_merged():
     remus = vehicles()[0]
     variant = remus.with_options(hotel_power=20.0)
@@ -251,11 +246,6 @@ def test_dask_with_a_client_and_auto_engine(cluster):
 
 
 @pytest.mark.dask
-@pytest.mark.xfail(strict=True, reason=(
-    "library bug: the solvers are not thread-safe. Dask workers with several threads "
-    "(here LocalCluster(processes=False); also any `dask worker --nthreads N>1`) call "
-    "the same cached CasADi nlpsol Function of the module-level Planner concurrently and "
-    "the process dies with a CasADi segmentation fault; run in a subprocess"))
 def test_threaded_dask_workers_equal_serial(tmp_path):
     pytest.importorskip("distributed")
     script = tmp_path / "threaded.py"
@@ -263,7 +253,7 @@ def test_threaded_dask_workers_equal_serial(tmp_path):
         import numpy as np
         import auvopt
         from auvopt import Waypoint
-        from auvopt.study import study
+        from auvopt.studies import study
         from distributed import LocalCluster
 
         if __name__ == "__main__":

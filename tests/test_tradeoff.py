@@ -1,4 +1,4 @@
-"""Tests of :func:`auvopt.tradeoff.tradeoff` (issue #4): energy-vs-arrival-time fronts.
+"""Tests of :func:`auvopt.fronts.tradeoff` (issue #4): energy-vs-arrival-time fronts.
 
 References are closed forms of SPEC section 6: a straight transit of length ``d`` in time
 ``T`` with power ``k v^3`` costs ``k d^3/T^2`` (exact at any grid: constant speed is
@@ -19,7 +19,7 @@ import pytest
 
 import auvopt
 from auvopt import InvalidInput, Waypoint
-from auvopt.tradeoff import CSV_COLUMNS, TradeoffResult, tradeoff
+from auvopt.fronts import CSV_COLUMNS, TradeoffResult, tradeoff
 from auvopt.vehicle import Vehicle
 from auvopt.verify import verify
 
@@ -433,10 +433,6 @@ def test_start_without_time_is_invalid_input():
         tradeoff(vehicle("remus"), Waypoint(None, 0.0, 0.0, 10.0), stop, [100.0], grid=GRID)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "SPEC section 7 writes `auvopt.tradeoff(veh, start, stop, arrival_times=[...])`, but "
-    "auvopt/__init__.py does not export tradeoff (nor study / endurance): after "
-    "`import auvopt.tradeoff` the name auvopt.tradeoff is the module, not the function"))
 def test_tradeoff_is_exported_at_top_level():
     start, stop = FLAT
     front = auvopt.tradeoff(vehicle("remus"), start, stop, arrival_times=[100.0, 200.0],

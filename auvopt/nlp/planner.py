@@ -7,6 +7,7 @@ verification -> result, or the verified baseline with status ``baseline_fallback
 
 from __future__ import annotations
 
+import threading
 import warnings
 from collections import OrderedDict
 from collections.abc import Sequence
@@ -30,7 +31,7 @@ from auvopt.vehicle import Vehicle
 from auvopt.verify import verify
 from auvopt.waypoint import Waypoint
 
-__all__ = ["PlanWarning", "Planner", "plan"]
+__all__ = ["PlanWarning", "Planner", "default_planner", "plan"]
 
 
 class PlanWarning(UserWarning):
@@ -179,7 +180,7 @@ def _over_battery(vehicle: Vehicle, energy: float, objective: Objective) -> None
 def _nlp_earliest(vehicle: Vehicle, wps: Sequence[Waypoint], k: int) -> float | None:
     """Earliest arrival at waypoint ``k`` by the time-optimal NLP (None if it fails)."""
     try:
-        fast = _DEFAULT.plan(vehicle, [*wps[:k], wps[k].at(None)], objective="time")
+        fast = default_planner().plan(vehicle, [*wps[:k], wps[k].at(None)], objective="time")
     except AuvoptError:
         return None
     return fast.end_time if fast.status is not Status.BASELINE_FALLBACK else None
@@ -227,7 +228,20 @@ def fallback(vehicle: Vehicle, wps: Sequence[Waypoint], plan_b: BaselinePlan, re
                    solver=None if res is None else res.stats())
 
 
-_DEFAULT = Planner()
+class _PerThread(threading.local):
+    """One planner (and so one set of built CasADi solvers) per thread: a CasADi Function
+    must not be evaluated by two threads at once."""
+
+    def __init__(self) -> None:
+        self.planner = Planner()
+
+
+_THREADS = _PerThread()
+
+
+def default_planner() -> Planner:
+    """The calling thread's planner (its cache serves :func:`plan` and the sweeps)."""
+    return _THREADS.planner
 
 
 def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objective = "energy",
@@ -264,4 +278,4 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
     InfeasibleMission
         No trajectory found and the baseline cannot satisfy the mission either.
     """
-    return _DEFAULT.plan(vehicle, waypoints, objective, **options)
+    return default_planner().plan(vehicle, waypoints, objective, **options)

@@ -117,7 +117,7 @@ def test_depth_outside_envelope(vehicle, name, z):
 def test_cache_reuses_built_nlp(vehicle, solved, name, k):
     """Same structure, another mission (stop point, times, origin): no new NLP is built."""
     veh = vehicle(name)
-    cache = nlp_planner._DEFAULT._cache
+    cache = nlp_planner.default_planner()._cache
     first = [Waypoint(0.0, 0.0, 0.0, 10.0), Waypoint(200.0, 100.0, 0.0, 10.0)]
     solved(veh, first)
     size = len(cache)

@@ -1,4 +1,4 @@
-"""Studies over several vehicles and missions (``auvopt.study``).
+"""Studies over several vehicles and missions (``auvopt.study``, in ``auvopt.studies``).
 
 One sweep per (vehicle, mission); each sweep is cut into chunks of contiguous arrival
 times (warm starts survive inside a chunk) and the chunks run on the chosen engine.
@@ -17,9 +17,7 @@ import numpy as np
 
 from auvopt.errors import InvalidInput
 from auvopt.execution import parse_engine, run_tasks
-from auvopt.nlp.planner import _options
-from auvopt.nlp.sweep import SweepPoint
-from auvopt.tradeoff import (
+from auvopt.fronts import (
     CSV_COLUMNS,
     SweepTask,
     TradeoffResult,
@@ -29,6 +27,8 @@ from auvopt.tradeoff import (
     arrival_grid,
     chunks,
 )
+from auvopt.nlp.planner import _options
+from auvopt.nlp.sweep import SweepPoint
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
@@ -144,8 +144,14 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     named = _named(missions)
+    parse_engine(engine, scheduler, 0)  # reject a bad engine before any solve
     if not vehicles or not named:
         raise InvalidInput("a study needs at least one vehicle and one mission")
+    names = [v.name for v in vehicles]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise InvalidInput(f"vehicles must have distinct names, {dup} appear more than once "
+                           "(rename one: dataclasses.replace(vehicle, name=...))")
     plans: dict[tuple[str, str], tuple[SweepTask, float, float, float | None, float | None]] = {}
     for veh in vehicles:
         for name, (start, stop) in named.items():

@@ -1,4 +1,4 @@
-"""Energy-vs-arrival-time trade-off of one vehicle on one leg (``auvopt.tradeoff``)."""
+"""Energy-vs-arrival-time trade-off of one vehicle on one leg: ``auvopt.tradeoff``."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.errors import InvalidInput
-from auvopt.execution import Engine, parse_engine, run_tasks
-from auvopt.nlp.planner import _DEFAULT, _options, plan
+from auvopt.execution import parse_engine, run_tasks
+from auvopt.nlp.planner import _options, default_planner, plan
 from auvopt.nlp.problem import PlanOptions
 from auvopt.nlp.sweep import SweepPoint, sweep
 from auvopt.trajectory import Trajectory
@@ -47,7 +47,7 @@ class SweepTask:
 
     def run(self) -> list[SweepPoint]:
         """Solve the chunk in this process (its planner cache builds the NLP once)."""
-        return sweep(_DEFAULT, self.vehicle, self.start, self.stop, self.durations,
+        return sweep(default_planner(), self.vehicle, self.start, self.stop, self.durations,
                      self.options, warm=self.warm, warm_solver=self.warm_solver)
 
     def failed(self, message: str) -> list[SweepPoint]:
@@ -232,7 +232,8 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
              arrival_times: Sequence[float] | None = None, *, n: int = 25,
              horizon: float | None = None, engine: str = "auto", workers: int | None = None,
              scheduler: object = None, progress: bool | None = None,
-             warm_solver: str = "ipopt", warm: bool = True, **options: Any) -> TradeoffResult:
+             warm_solver: str = "ipopt", warm: bool = True, chunk_size: int = 25,
+             **options: Any) -> TradeoffResult:
     """Energy-optimal trajectories of one leg for a range of arrival times.
 
     Each point minimises ``E = integral (P + P_hotel) dt`` [J] with the arrival fixed at
@@ -264,6 +265,9 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         Back end of the warm re-solves.
     warm : bool
         False solves every point cold (for comparisons).
+    chunk_size : int
+        Arrival times per task; each task warm-starts along its chunk. The chunks are the
+        same on every engine, so every engine gives the same results.
     **options
         :class:`~auvopt.nlp.problem.PlanOptions` (``grid``, ``solver``, ...).
 
@@ -273,6 +277,9 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         Infeasible times are kept, with status ``"infeasible"``.
     """
     opts = _options(options)
+    parse_engine(engine, scheduler, 0)  # reject a bad engine before any solve
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     if warm_solver not in ("ipopt", "sqp-osqp"):
         raise InvalidInput(f"unknown warm_solver {warm_solver!r}; known: ['ipopt', 'sqp-osqp']")
     if isinstance(n, bool) or not isinstance(n, int) or n < 2:
@@ -285,7 +292,7 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
              else _check_times(arrival_times, t0))
     task = SweepTask(vehicle, start, stop.at(None), tuple(times - t0), opts, warm, warm_solver)
     eng = parse_engine(engine, scheduler, len(times))
-    parts = chunks(task, 1 if eng is Engine.SERIAL else (workers or 2))
+    parts = chunks(task, math.ceil(len(times) / chunk_size))
     points = [p for chunk in run_tasks(parts, eng, workers=workers, scheduler=scheduler,
                                        progress=progress, desc=vehicle.name) for p in chunk]
     return _result(vehicle, start, stop, points, t0, earliest, t_opt, e_opt)
