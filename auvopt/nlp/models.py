@@ -33,6 +33,7 @@ glider
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -151,12 +152,19 @@ TORPEDO = KindModel(
     rates=lambda u, prm: ca.vertcat(u[1], u[2]),
     velocity=lambda att, u, prm: u[0] * _direction(att[0], att[1]),
     power=lambda att, u, prm: prm[0] * u[0] ** 3,
-    # |r| R <= v, written as two smooth inequalities (inactive when R = 0)
-    path=lambda u, prm: ca.vertcat(u[1] * prm[1] - u[0], -u[1] * prm[1] - u[0]),
-    path_bounds=lambda v: ([-INF, -INF], [0.0, 0.0]),
+    path=_no_path,
+    path_bounds=lambda v: ([], []),
     control_bounds=_torpedo_bounds,
     attitude_bounds=_torpedo_att_bounds,
     time_exponents=(1.0, 1.0, 1.0),
+)
+
+#: the torpedo with a minimum turn radius ``R``: ``|r| R <= v``, written as two smooth
+#: inequalities (a separate model so that vehicles without one carry no such constraints)
+TORPEDO_TURN_RADIUS = dataclasses.replace(
+    TORPEDO,
+    path=lambda u, prm: ca.vertcat(u[1] * prm[1] - u[0], -u[1] * prm[1] - u[0]),
+    path_bounds=lambda v: ([-INF, -INF], [0.0, 0.0]),
 )
 
 
@@ -219,6 +227,9 @@ GLIDER = KindModel(
 MODELS: dict[Kind, KindModel] = {Kind.HOVER: HOVER, Kind.TORPEDO: TORPEDO, Kind.GLIDER: GLIDER}
 
 
-def model_for(kind: Kind) -> KindModel:
-    """The model of a vehicle kind."""
-    return MODELS[kind]
+def model_for(vehicle: Vehicle) -> KindModel:
+    """The model of a vehicle: its kind's, with the turn-radius constraints if it has one."""
+    m = vehicle.model
+    if isinstance(m, TorpedoParams) and m.min_turn_radius > 0:
+        return TORPEDO_TURN_RADIUS
+    return MODELS[vehicle.kind]

@@ -95,7 +95,7 @@ class Planner:
         plan_b = baseline_for(vehicle, wps, free_last)
         phases = phases_of(vehicle, plan_b, opts.yoyos)
         counts = split_intervals(phases, opts.grid)
-        return wps, plan_b, Structure(model_for(vehicle.kind), tuple(counts)), phases
+        return wps, plan_b, Structure(model_for(vehicle), tuple(counts)), phases
 
     def plan(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
              objective: str | Objective = "energy", **options: Any) -> Trajectory:

@@ -94,7 +94,7 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
     wps = [start, stop.at(float(start.t) + T)]  # type: ignore[arg-type]
     plan_b = baseline_for(vehicle, wps, free_last=False)
     phases = phases_of(vehicle, plan_b, opts.yoyos)
-    structure = Structure(model_for(vehicle.kind), tuple(split_intervals(phases, opts.grid)))
+    structure = Structure(model_for(vehicle), tuple(split_intervals(phases, opts.grid)))
     if prev is not None and len(prev.structure.phase_intervals) == len(phases):
         structure = prev.structure  # keep one NLP along the sweep
     tr = planner.built(structure).transcription
