@@ -139,10 +139,11 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
         if plan.fixed[leg + 1]:
             lbx[ni[k, it]] = ubx[ni[k, it]] = (float(wps[leg + 1].t) - t0) / T  # type: ignore[arg-type]
     lbx[ni[0, :3]] = ubx[ni[0, :3]] = rel[0] / L
-    for k in range(N):
-        u_lo, u_hi = m.control_bounds(vehicle, int(sign[k]))
-        lbx[ci[k, : m.n_u]], ubx[ci[k, : m.n_u]] = u_lo, u_hi
-        lbx[ci[k, m.n_u]] = ubx[ci[k, m.n_u]] = 0.0
+    for s_k in np.unique(sign):
+        rows = ci[sign == s_k, : m.n_u]
+        u_lo, u_hi = m.control_bounds(vehicle, int(s_k))
+        lbx[rows], ubx[rows] = np.asarray(u_lo), np.asarray(u_hi)
+    lbx[ci[:, m.n_u]] = ubx[ci[:, m.n_u]] = 0.0
     for j in range(len(counts) - 1):
         k = int(ends[j + 1]) - 1
         lbx[ci[k, m.n_u]], ubx[ci[k, m.n_u]] = -INF, INF

@@ -10,7 +10,7 @@ from auvopt.nlp.instance import Instance
 from auvopt.nlp.solvers import SolveResult
 from auvopt.nlp.transcription import Transcription
 from auvopt.trajectory import GridData, Status, Trajectory
-from auvopt.vehicle import Kind, Vehicle
+from auvopt.vehicle import HoverParams, Kind, TorpedoParams, Vehicle
 from auvopt.waypoint import Waypoint
 
 __all__ = ["label_intervals", "to_trajectory"]
@@ -37,6 +37,20 @@ def label_intervals(vel: FloatArray, yaw_rate: FloatArray) -> list[str]:
     return labels
 
 
+def _chord_power(vehicle: Vehicle, vel: FloatArray) -> FloatArray:
+    """Propulsion power of each chord [W]: the hover and torpedo laws vectorised, the glider
+    through :func:`auvopt.energy.motion_power` (its steady-glide root, chord by chord)."""
+    m = vehicle.model
+    uh = np.hypot(vel[:, 0], vel[:, 1])
+    if isinstance(m, HoverParams):
+        out: FloatArray = m.k_heave * np.abs(vel[:, 2]) ** 3 + m.k_surge * uh**3
+        return out
+    if isinstance(m, TorpedoParams):
+        out = m.k_surge * np.linalg.norm(vel, axis=1) ** 3
+        return out
+    return np.array([motion_power(vehicle, *v) for v in vel])
+
+
 def _glider_labels(vel: FloatArray) -> list[str]:
     return ["dive" if v[2] > 0 else "rise" for v in vel]
 
@@ -61,7 +75,7 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     if not np.all(h > 0):
         return None
     vel = np.diff(pos, axis=0) / h[:, None]
-    energy = sum(motion_power(vehicle, *v) * dt for v, dt in zip(vel, h))
+    energy = float(np.dot(_chord_power(vehicle, vel), h))
     energy += vehicle.hotel_power * float(times[-1] - times[0])
     yaw = att[:, 0]
     if vehicle.kind is Kind.TORPEDO:
