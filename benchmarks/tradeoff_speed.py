@@ -50,8 +50,8 @@ import numpy as np
 
 import auvopt
 from auvopt import Waypoint
-from auvopt.studies import StudyResult, study
 from auvopt.fronts import TradeoffResult, tradeoff
+from auvopt.studies import StudyResult, study
 from auvopt.verify import verify
 
 HERE = Path(__file__).resolve().parent

@@ -125,6 +125,15 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
     raise ValueError(f"unknown solver back end {name!r}")
 
 
+def _status_text(stats: dict[str, Any]) -> str:
+    """The solver's status as words (fatrop reports a number; CasADi's unified status
+    names it)."""
+    raw = str(stats.get("return_status", "unknown"))
+    if raw.lstrip("-").isdigit() and "unified_return_status" in stats:
+        return f"{stats['unified_return_status']} ({raw})"
+    return raw
+
+
 def solve(solver: ca.Function, name: str, w0: FloatArray, p: FloatArray, b: Bounds,
           lam_x0: FloatArray | None = None, lam_g0: FloatArray | None = None) -> SolveResult:
     """Run a built solver once; never raises for a solver failure (see ``success``)."""
@@ -152,7 +161,7 @@ def solve(solver: ca.Function, name: str, w0: FloatArray, p: FloatArray, b: Boun
         lam_x=np.asarray(out["lam_x"], dtype=float).ravel(),
         lam_g=np.asarray(out["lam_g"], dtype=float).ravel(),
         objective=float(out["f"]),
-        return_status=str(stats.get("return_status", "unknown")),
+        return_status=_status_text(stats),
         success=bool(stats.get("success", False)),
         iterations=int(stats.get("iter_count", 0)),
         seconds=seconds,
