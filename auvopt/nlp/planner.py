@@ -73,8 +73,17 @@ class Planner:
 
     def solver(self, structure: Structure, opts: PlanOptions, warm: bool,
                equality: list[bool]) -> tuple[Transcription, ca.Function]:
-        """The (cached) solver Function of a structure and back end."""
+        """The (cached) solver Function of a structure and back end.
+
+        ``sqp-osqp`` is built anew for every solve: CasADi's sqpmethod keeps state from one
+        call to the next (identical calls gave different results), which would make
+        results depend on the order of calls.
+        """
         b = self.built(structure)
+        if opts.solver == "sqp-osqp":
+            return b.transcription, build_solver(
+                b.transcription, opts.solver, max_iter=opts.max_iter, tol=opts.tol, warm=warm,
+                equality=equality)
         key = (f"{opts.solver}/{opts.max_iter}/{opts.tol}", warm)
         if key not in b.solvers:
             b.solvers[key] = build_solver(b.transcription, opts.solver, max_iter=opts.max_iter,
