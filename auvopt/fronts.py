@@ -179,6 +179,22 @@ class TradeoffResult:
         return "\n".join(lines)
 
 
+def check_leg(start: object, stop: object) -> None:
+    """``start`` and ``stop`` are Waypoints and the start has a time."""
+    for name, w in (("start", start), ("stop", stop)):
+        if not isinstance(w, Waypoint):
+            raise InvalidInput(f"{name} must be a Waypoint, got {type(w).__name__}")
+    if getattr(start, "t", None) is None:
+        raise InvalidInput("the start waypoint needs a time")
+
+
+def check_workers(workers: object) -> None:
+    """``workers`` is None or a positive integer."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise InvalidInput(f"workers must be a positive integer, got {workers!r}")
+
+
 def _leg_text(a: Waypoint, b: Waypoint) -> str:
     return f"({a.x:g}, {a.y:g}, {a.z:g}) -> ({b.x:g}, {b.y:g}, {b.z:g})"
 
@@ -201,9 +217,14 @@ def arrival_grid(earliest: float, t0: float, n: int, horizon: float | None,
 
 
 def _check_times(times: Sequence[float], t0: float) -> FloatArray:
-    arr = np.asarray(times, dtype=float).ravel()
-    if arr.size == 0 or not np.all(np.isfinite(arr)):
-        raise InvalidInput("arrival_times must be a non-empty sequence of finite numbers [s]")
+    try:
+        arr = np.asarray(times, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise InvalidInput(f"arrival_times must be numbers [s], got {times!r}") from None
+    if arr.size == 0:
+        raise InvalidInput("arrival_times must not be empty")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInput(f"arrival_times: {arr[~np.isfinite(arr)][0]} is not finite [s]")
     if np.any(arr <= t0):
         raise InvalidInput(f"arrival time {arr[arr <= t0][0]:g} s is not after the start "
                            f"t={t0:g} s")
@@ -277,7 +298,11 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         Infeasible times are kept, with status ``"infeasible"``.
     """
     opts = _options(options)
-    parse_engine(engine, scheduler, 0)  # reject a bad engine before any solve
+    parse_engine(engine, scheduler, 0)  # reject bad arguments before any solve
+    check_leg(start, stop)
+    check_workers(workers)
+    if arrival_times is not None:
+        _check_times(arrival_times, float(start.t))  # type: ignore[arg-type]
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     if warm_solver not in ("ipopt", "sqp-osqp"):

@@ -38,6 +38,9 @@ def validate_mission(
     InfeasibleMission
         A waypoint outside the depth envelope (``limit="max_depth"`` or ``"surface"``).
     """
+    if not isinstance(vehicle, Vehicle):
+        raise InvalidInput(f"vehicle must be a Vehicle (auvopt.load_vehicle), got "
+                           f"{type(vehicle).__name__}")
     if isinstance(waypoints, (str, bytes)) or not isinstance(waypoints, Sequence):
         raise InvalidInput(
             f"waypoints must be a sequence of Waypoint, got {type(waypoints).__name__}")

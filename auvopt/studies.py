@@ -25,6 +25,8 @@ from auvopt.fronts import (
     _check_times,
     _result,
     arrival_grid,
+    check_leg,
+    check_workers,
     chunks,
 )
 from auvopt.nlp.planner import _options
@@ -109,9 +111,14 @@ def _slug(text: str) -> str:
 
 
 def _named(missions: Mapping[str, Mission] | Sequence[Mission]) -> dict[str, Mission]:
-    if isinstance(missions, Mapping):
-        return dict(missions)
-    return {f"m{i}": m for i, m in enumerate(missions)}
+    named = dict(missions) if isinstance(missions, Mapping) else {
+        f"m{i}": m for i, m in enumerate(missions)}
+    for name, m in named.items():
+        if not (isinstance(m, (tuple, list)) and len(m) == 2):
+            raise InvalidInput(f"mission {name} must be a (start, stop) pair of Waypoints, "
+                               f"got {type(m).__name__}")
+        check_leg(*m)
+    return named
 
 
 def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequence[Mission],
@@ -145,6 +152,7 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
         raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     named = _named(missions)
     parse_engine(engine, scheduler, 0)  # reject a bad engine before any solve
+    check_workers(workers)
     if not vehicles or not named:
         raise InvalidInput("a study needs at least one vehicle and one mission")
     names = [v.name for v in vehicles]

@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass
 from enum import Enum
 from typing import Any
+
+import numpy as np
 
 from auvopt.errors import InvalidInput
 
@@ -178,10 +181,41 @@ class Vehicle:
                 f"known: {sorted(shared | specific)}"
             )
         for key, value in overrides.items():
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
                 raise InvalidInput(f"vehicle option {key} must be a number, got {value!r}")
             if math.isnan(value) or value < 0 or (math.isinf(value) and key != "battery_capacity"):
                 raise InvalidInput(f"vehicle option {key} must be finite and >= 0, got {value}")
         own: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in specific}
         common: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in shared}
-        return dataclasses.replace(self, model=dataclasses.replace(self.model, **own), **common)
+        out = dataclasses.replace(self, model=dataclasses.replace(self.model, **own), **common)
+        out.check_limits()
+        return out
+
+    def check_limits(self) -> None:
+        """The rules of a vehicle file on the values: limits and constants > 0 (except
+        ``hotel_power``, ``min_speed`` and ``min_turn_radius``, >= 0), ``cruise_speed <=
+        max_speed``, ``min_speed <= max_speed``, ``min_pitch <= max_pitch < pi/2``.
+
+        Raises
+        ------
+        InvalidInput
+            Naming the parameter, its value and the rule.
+        """
+        may_be_zero = {"hotel_power", "min_speed", "min_turn_radius"}
+        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                  if isinstance(getattr(self, f.name), float)}
+        values.update({f.name: getattr(self.model, f.name)
+                       for f in dataclasses.fields(self.model)})
+        for key, value in values.items():
+            if not value >= 0 or (value == 0 and key not in may_be_zero):
+                rule = ">= 0" if key in may_be_zero else "> 0"
+                raise InvalidInput(f"vehicle {self.name!r}: {key}={value:g} must be {rule}")
+        pairs = [("cruise_speed", "max_speed"), ("min_speed", "max_speed"),
+                 ("min_pitch", "max_pitch")]
+        for lo, hi in pairs:
+            if lo in values and hi in values and values[lo] > values[hi]:
+                raise InvalidInput(f"vehicle {self.name!r}: {lo}={values[lo]:g} exceeds "
+                                   f"{hi}={values[hi]:g}")
+        if values.get("max_pitch", 0.0) >= math.pi / 2:
+            raise InvalidInput(f"vehicle {self.name!r}: max_pitch={values['max_pitch']:g} rad "
+                               f"must be below pi/2")

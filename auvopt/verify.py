@@ -466,18 +466,28 @@ def _check_initial_attitude(vehicle: Vehicle, traj: Trajectory, mission: Sequenc
     """SPEC section 2: at the start the vehicle points at its first destination, pitch 0.
 
     The first destination is the first mission waypoint farther than the position
-    tolerance from the start horizontally (none: any yaw). Yaw within ``heading_align``
-    (wrapped); pitch ``|theta(t_start)| <= angle`` for the torpedo only (hover has no pitch
-    model, the glider's path angle is a control).
+    tolerance from the start horizontally (none: any yaw); a waypoint before it that moves
+    by less than the tolerance but not zero may be the one the planner pointed at, so the
+    yaw may point at any of those. Yaw within ``heading_align`` (wrapped); pitch
+    ``|theta(t_start)| <= angle`` for the torpedo only (hover has no pitch model, the
+    glider's path angle is a control).
     """
     x0, y0 = mission[0].x, mission[0].y
-    dest = next((w for w in mission[1:]
-                 if math.hypot(w.x - x0, w.y - y0) > _allowance(w, tol)), None)
+    candidates: list[Waypoint] = []
+    for w in mission[1:]:
+        d = math.hypot(w.x - x0, w.y - y0)
+        if d > 0.0:
+            candidates.append(w)
+        if d > _allowance(w, tol):
+            break
+    else:
+        candidates = []  # nothing beyond the tolerance: any yaw
     yaw0, pitch0 = traj.attitude(traj.start_time)[0]
     out = []
-    if dest is not None:
-        want = math.atan2(dest.y - y0, dest.x - x0)
-        err = abs(float(_wrap(np.array(yaw0 - want))))
+    if candidates:
+        errs = [abs(float(_wrap(np.array(yaw0 - math.atan2(w.y - y0, w.x - x0)))))
+                for w in candidates]
+        err, want = min(errs), math.atan2(candidates[-1].y - y0, candidates[-1].x - x0)
         if err > tol.heading_align:
             out.append(Violation("initial_yaw", err, tol.heading_align, traj.start_time,
                                  f"start yaw {yaw0:.9g} rad, the first destination is at "

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
+
+import numpy as np
 
 from auvopt.errors import InvalidInput
 
@@ -11,7 +14,7 @@ __all__ = ["Waypoint", "heading_between", "wrap_angle"]
 
 
 def _finite(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise InvalidInput(f"Waypoint.{name} must be a real number, got {value!r}")
     out = float(value)
     if not math.isfinite(out):

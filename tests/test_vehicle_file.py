@@ -374,7 +374,7 @@ def test_missing_path_is_a_file_error_not_a_name_error(tmp_path: Path) -> None:
 
 def test_with_options_replaces_shared_and_kind_parameters() -> None:
     veh = load_vehicle("remus")
-    new = veh.with_options(max_speed=2.0, k_surge=50, hotel_power=3.0)
+    new = veh.with_options(max_speed=2.0, cruise_speed=2.0, k_surge=50, hotel_power=3.0)
     assert (new.max_speed, new.hotel_power) == (2.0, 3.0)
     assert isinstance(new.model, TorpedoParams) and new.model.k_surge == 50.0
     assert veh.max_speed == 2.3 and veh == load_vehicle("remus")
@@ -400,3 +400,11 @@ def test_with_options_rejects_unknown_names(name: str) -> None:
 def test_with_options_rejects_bad_values(option: str, value: Any) -> None:
     with pytest.raises(InvalidInput, match=option):
         load_vehicle("remus").with_options(**{option: value})
+
+
+def test_with_options_applies_the_vehicle_file_rules() -> None:
+    veh = load_vehicle("remus")
+    with pytest.raises(InvalidInput, match=r"cruise_speed=2\.3 exceeds max_speed=2"):
+        veh.with_options(max_speed=2.0)
+    with pytest.raises(InvalidInput, match=r"max_yaw_rate=0 must be > 0"):
+        veh.with_options(max_yaw_rate=0.0)

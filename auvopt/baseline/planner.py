@@ -11,6 +11,7 @@ from auvopt.baseline.legs import Leg
 from auvopt.baseline.schedule import (
     GEOM_EPS,
     LegResult,
+    Move,
     Primitive,
     earliest_arrival,
     schedule,
@@ -48,6 +49,19 @@ def _with_leg(err: InfeasibleMission, leg: int, label: str) -> InfeasibleMission
                              bound=err.bound, leg=leg, earliest_arrival=err.earliest_arrival)
 
 
+def _check_depths(vehicle: Vehicle, prims: list[Primitive], i: int, label: str) -> None:
+    """Every point a leg's manoeuvres reach lies in ``0 <= z <= max_depth`` (checked
+    before the timing: a leg that breaks the surface does so at any arrival time)."""
+    for p in prims:
+        z = p.target[2] if isinstance(p, Move) else None
+        if z is not None and not 0.0 <= z <= vehicle.max_depth:
+            name, bound = ("surface", 0.0) if z < 0 else ("max_depth", vehicle.max_depth)
+            raise InfeasibleMission(
+                f"{vehicle.name}, {label}: the manoeuvre reaches depth z={z:.6g} m outside "
+                f"[0, {vehicle.max_depth:g}] m ({name})", limit=name, value=z, bound=bound,
+                leg=i)
+
+
 def _plan_leg(vehicle: Vehicle, wps: Sequence[Waypoint], i: int, yaw: float,
               pitch: float, t_end: float) -> LegResult:
     a, b = wps[i], wps[i + 1]
@@ -55,18 +69,11 @@ def _plan_leg(vehicle: Vehicle, wps: Sequence[Waypoint], i: int, yaw: float,
     leg = Leg(a.position, b.position, yaw, first=(i == 0))
     try:
         prims = _RULES[vehicle.kind](vehicle, leg)
-        res = schedule(vehicle, prims, a.position, float(a.t), t_end,  # type: ignore[arg-type]
-                       yaw, pitch, i, label)
+        _check_depths(vehicle, prims, i, label)
+        return schedule(vehicle, prims, a.position, float(a.t), t_end,  # type: ignore[arg-type]
+                        yaw, pitch, i, label)
     except InfeasibleMission as err:
         raise _with_leg(err, i, label) from None
-    for _, (_, _, z), _ in res.starts:
-        if not 0.0 <= z <= vehicle.max_depth:
-            name, bound = ("surface", 0.0) if z < 0 else ("max_depth", vehicle.max_depth)
-            raise InfeasibleMission(
-                f"{vehicle.name}, {label}: the manoeuvre reaches depth z={z:.6g} m outside "
-                f"[0, {vehicle.max_depth:g}] m ({name})", limit=name, value=z, bound=bound,
-                leg=i)
-    return res
 
 
 def leg_earliest_arrival(vehicle: Vehicle, p0: Waypoint, p1: Waypoint, yaw: float,

@@ -23,7 +23,7 @@ from auvopt.vehicle import Vehicle
 __all__ = ["GEOM_EPS", "Hold", "LegResult", "Move", "Primitive", "schedule"]
 
 GEOM_EPS = 1e-9   #: distances at or below this [m] count as zero
-ANGLE_EPS = 1e-12  #: heading changes at or below this [rad] need no rotation
+ANGLE_EPS = 1e-9  #: heading changes at or below this [rad] need no rotation (rounding)
 _REL_T = 1e-12    #: relative slack on time comparisons (rounding only)
 
 Vec3 = tuple[float, float, float]
@@ -108,6 +108,16 @@ def _timing(prims: list[Primitive], starts: list[Vec3], t0: float, t1: float) ->
     return _Timing(durations, t0 + f_before + max(lo), t0 + f_before + min(hi))
 
 
+def _fmt(value: float, other: float) -> str:
+    """``value`` to 6 significant digits, or as many more as it takes to tell it from
+    ``other`` (a violation just past a limit must not print as two equal numbers)."""
+    for digits in (6, 9, 12, 17):
+        text = f"{value:.{digits}g}"
+        if text != f"{other:.{digits}g}":
+            return text
+    return text
+
+
 def _check_timing(
     vehicle: Vehicle, prims: list[Primitive], starts: list[Vec3], tm: _Timing,
     t0: float, t1: float, leg: int, label: str,
@@ -130,8 +140,8 @@ def _check_timing(
         if speed > p.v_max * (1 + 1e-12):
             raise InfeasibleMission(
                 f"{vehicle.name}, {label}: arrival too early: '{p.action}' needs speed "
-                f"{speed:.6g} m/s > {p.v_max:.6g} m/s allowed by {p.limit}; earliest feasible "
-                f"arrival t={tm.earliest:.6g} s",
+                f"{_fmt(speed, p.v_max)} m/s > {_fmt(p.v_max, speed)} m/s allowed by "
+                f"{p.limit}; earliest feasible arrival t={_fmt(tm.earliest, t1)} s",
                 limit=p.limit, value=speed, bound=p.v_max, leg=leg, earliest_arrival=tm.earliest,
             )
         if speed < p.v_min * (1 - 1e-12):

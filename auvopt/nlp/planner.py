@@ -118,8 +118,21 @@ class Planner:
         inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price)
         equality = list(np.asarray(inst.bounds.lbg == inst.bounds.ubg))
         tr, solver = self.solver(structure, opts, False, equality)
-        res = solve(solver, opts.solver, inst.w0, inst.p, inst.bounds)
+        res = _guarded_solve(solver, opts.solver, inst)
         return finish(vehicle, wps, plan_b, tr, inst, res)
+
+
+def _guarded_solve(solver: ca.Function, name: str, inst: Instance) -> SolveResult:
+    """Solve unless the initial guess is not finite (some back ends never return from
+    one); a solver that raises is a failed solve, not a crash."""
+    if not np.all(np.isfinite(inst.w0)):
+        return SolveResult(inst.w0, inst.w0 * 0, inst.bounds.lbg * 0, float("nan"),
+                           "not run: the initial guess is not finite", False, 0, 0.0, name)
+    try:
+        return solve(solver, name, inst.w0, inst.p, inst.bounds)
+    except RuntimeError as err:
+        return SolveResult(inst.w0, inst.w0 * 0, inst.bounds.lbg * 0, float("nan"),
+                           f"error: {err}".splitlines()[0][:200], False, 0, 0.0, name)
 
 
 def _options(options: dict[str, Any]) -> PlanOptions:
@@ -189,7 +202,10 @@ def _over_battery(vehicle: Vehicle, energy: float, objective: Objective) -> None
 def _nlp_earliest(vehicle: Vehicle, wps: Sequence[Waypoint], k: int) -> float | None:
     """Earliest arrival at waypoint ``k`` by the time-optimal NLP (None if it fails)."""
     try:
-        fast = default_planner().plan(vehicle, [*wps[:k], wps[k].at(None)], objective="time")
+        with warnings.catch_warnings():  # an inner fallback is not the caller's result
+            warnings.simplefilter("ignore", PlanWarning)
+            fast = default_planner().plan(vehicle, [*wps[:k], wps[k].at(None)],
+                                          objective="time")
     except AuvoptError:
         return None
     return fast.end_time if fast.status is not Status.BASELINE_FALLBACK else None

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from enum import Enum
+
+import numpy as np
 
 from auvopt.errors import InvalidInput
 
@@ -72,15 +75,17 @@ class PlanOptions:
     tol: float = 1e-8
 
     def __post_init__(self) -> None:
-        if isinstance(self.grid, bool) or not isinstance(self.grid, int):
+        if isinstance(self.grid, (bool, np.bool_)) or not isinstance(self.grid, numbers.Integral):
             raise InvalidInput(f"grid must be an integer, got {self.grid!r}")
+        object.__setattr__(self, "grid", int(self.grid))
         if not GRID_MIN <= self.grid <= GRID_MAX:
             raise InvalidInput(
                 f"grid={self.grid} outside [{GRID_MIN}, {GRID_MAX}] intervals per leg")
         if self.solver not in SOLVERS:
             raise InvalidInput(f"unknown solver {self.solver!r}; known: {list(SOLVERS)}")
-        if not (isinstance(self.time_price, (int, float)) and math.isfinite(self.time_price)
-                and self.time_price >= 0):
+        if (isinstance(self.time_price, (bool, np.bool_))
+                or not isinstance(self.time_price, numbers.Real)
+                or not math.isfinite(self.time_price) or self.time_price < 0):
             raise InvalidInput(f"time_price must be finite and >= 0 J/s, got {self.time_price!r}")
         if self.yoyos is not None and (isinstance(self.yoyos, bool)
                                        or not isinstance(self.yoyos, int) or self.yoyos < 1):

@@ -33,15 +33,15 @@ def _infeasible(veh, wps, limit, *, value=None, bound=None, leg=0, earliest=None
     assert err.leg == leg, msg
     if value is not None:
         assert err.value == pytest.approx(value, rel=rel), msg
-        assert format(err.value, ".6g") in msg
+        assert any(format(err.value, f) in msg for f in (".6g", ".10g")), msg
     if bound is not None:
         assert err.bound == pytest.approx(bound, rel=rel), msg
-        assert format(err.bound, ".6g") in msg or format(err.bound, "g") in msg
+        assert any(format(err.bound, f) in msg for f in (".6g", ".10g", "g")), msg
     if earliest is None:
         assert err.earliest_arrival is None
     else:
         assert err.earliest_arrival == pytest.approx(earliest, rel=1e-12), msg
-        assert format(err.earliest_arrival, ".6g") in msg
+        assert any(format(err.earliest_arrival, f) in msg for f in (".6g", ".10g")), msg
     return err
 
 

@@ -139,7 +139,7 @@ def test_k_constant_override(vehicle, solved):
 
 
 def test_max_speed_override_bounds_time_objective(vehicle, solved):
-    veh = vehicle("typhoon", max_speed=1.0)
+    veh = vehicle("typhoon", max_speed=1.0, cruise_speed=1.0)
     traj = solved(veh, [STRAIGHT[0], STRAIGHT[1].at(None)], "time")
     assert traj.duration == pytest.approx(100.0, rel=1e-6)
 
