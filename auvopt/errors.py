@@ -45,8 +45,12 @@ class VehicleFileError(AuvoptError, ValueError):
     def __init__(self, file: str, key: str | None, problem: str) -> None:
         self.file = file
         self.key = key
+        self.problem = problem
         where = f"{file}: key '{key}'" if key else file
         super().__init__(f"{where}: {problem}")
+
+    def __reduce__(self) -> tuple[object, ...]:  # picklable across worker processes
+        return (type(self), (self.file, self.key, self.problem))
 
 
 class InfeasibleMission(AuvoptError):
@@ -83,6 +87,11 @@ class InfeasibleMission(AuvoptError):
         self.earliest_arrival = earliest_arrival
         super().__init__(message)
 
+    def __reduce__(self) -> tuple[object, ...]:  # picklable across worker processes
+        return (_rebuild, (type(self), str(self), {
+            "limit": self.limit, "value": self.value, "bound": self.bound, "leg": self.leg,
+            "earliest_arrival": self.earliest_arrival}))
+
 
 class SolverError(AuvoptError):
     """The optimisation failed and no verified fallback trajectory was available.
@@ -101,6 +110,14 @@ class SolverError(AuvoptError):
         self.baseline_breaks = baseline_breaks
         super().__init__(message)
 
+    def __reduce__(self) -> tuple[object, ...]:  # picklable across worker processes
+        return (_rebuild, (type(self), str(self), {"baseline_breaks": self.baseline_breaks}))
+
 
 class VerificationError(AuvoptError):
     """A trajectory failed the independent dense check (a bug if raised for a baseline)."""
+
+
+def _rebuild(cls: type[AuvoptError], message: str, kwargs: dict[str, object]) -> AuvoptError:
+    """Unpickle an error that takes keyword arguments."""
+    return cls(message, **kwargs)

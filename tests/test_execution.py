@@ -187,3 +187,19 @@ def test_killed_worker_is_reported_per_point_dask(cluster):
     assert "KilledWorker" in out[2][0][2]
     for task, chunk in zip(tasks, out):
         assert all(p[1] == task.index for p in chunk)
+
+
+def test_library_errors_survive_pickling() -> None:
+    """Errors cross process boundaries (worker processes, Dask) with their attributes."""
+    import pickle
+
+    from auvopt import InfeasibleMission, SolverError, VehicleFileError
+
+    e = pickle.loads(pickle.dumps(InfeasibleMission("m", limit="max_speed", value=1.0,
+                                                    bound=2.0, leg=0, earliest_arrival=3.0)))
+    assert (str(e), e.limit, e.value, e.bound, e.leg, e.earliest_arrival) == (
+        "m", "max_speed", 1.0, 2.0, 0, 3.0)
+    f = pickle.loads(pickle.dumps(VehicleFileError("a.toml", "limits.x", "bad")))
+    assert (f.file, f.key, str(f)) == ("a.toml", "limits.x", "a.toml: key 'limits.x': bad")
+    g = pickle.loads(pickle.dumps(SolverError("s", baseline_breaks=("battery",))))
+    assert g.baseline_breaks == ("battery",)
