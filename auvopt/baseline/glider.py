@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from auvopt.baseline.legs import Leg, ahead, rotation
+from auvopt.baseline.legs import Leg, ahead, rotation, turn_first
 from auvopt.baseline.schedule import GEOM_EPS, Hold, Move, Primitive, Vec3
 from auvopt.energy import glide_speed_range
 from auvopt.errors import InfeasibleMission
@@ -63,8 +63,7 @@ def glider_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
     if not isinstance(g, GliderParams):
         raise TypeError("glider_leg needs a glider vehicle")
     x0, y0, _ = leg.p0
-    yaw, turn = rotation(leg.yaw, x0, y0, leg.p1[0], leg.p1[1], vehicle.max_yaw_rate, 0.0,
-                         allowed=not leg.first)
+    yaw, turn = turn_first(leg, vehicle.max_yaw_rate)
     prims: list[Primitive] = list(turn)
     if not (leg.horizontal or leg.vertical):
         return prims

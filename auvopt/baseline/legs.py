@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from auvopt.baseline.schedule import ANGLE_EPS, GEOM_EPS, Hold, Vec3
 from auvopt.waypoint import wrap_angle
 
-__all__ = ["Leg", "rotation"]
+__all__ = ["Leg", "ahead", "rotation", "turn_first"]
 
 
 @dataclass(frozen=True)
@@ -71,3 +71,11 @@ def rotation(
 def ahead(p: Vec3, yaw: float, dist: float, dz: float) -> Vec3:
     """The point ``dist`` m ahead along ``yaw`` and ``dz`` m deeper."""
     return (p[0] + dist * math.cos(yaw), p[1] + dist * math.sin(yaw), p[2] + dz)
+
+
+def turn_first(leg: Leg, max_yaw_rate: float) -> tuple[float, list[Hold]]:
+    """After the first leg, rotate in place toward the stop before anything else (torpedo
+    and glider rules); returns the new yaw and the ``set yaw`` hold, if any."""
+    x0, y0, _ = leg.p0
+    return rotation(leg.yaw, x0, y0, leg.p1[0], leg.p1[1], max_yaw_rate, 0.0,
+                    allowed=not leg.first)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from auvopt.baseline.legs import Leg, ahead, rotation
+from auvopt.baseline.legs import Leg, ahead, rotation, turn_first
 from auvopt.baseline.schedule import ANGLE_EPS, GEOM_EPS, Hold, Move, Primitive
 from auvopt.errors import InfeasibleMission
 from auvopt.vehicle import TorpedoParams, Vehicle
@@ -26,9 +26,7 @@ def torpedo_leg(vehicle: Vehicle, leg: Leg) -> list[Primitive]:
     m = vehicle.model
     if not isinstance(m, TorpedoParams):
         raise TypeError("torpedo_leg needs a torpedo vehicle")
-    x0, y0, _ = leg.p0
-    yaw, turn = rotation(leg.yaw, x0, y0, leg.p1[0], leg.p1[1], vehicle.max_yaw_rate, 0.0,
-                         allowed=not leg.first)
+    yaw, turn = turn_first(leg, vehicle.max_yaw_rate)
     prims: list[Primitive] = list(turn)
     if not (leg.horizontal or leg.vertical):
         return prims
