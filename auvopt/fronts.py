@@ -224,7 +224,8 @@ def _check_times(times: Sequence[float], t0: float) -> FloatArray:
     if arr.size == 0:
         raise InvalidInput("arrival_times must not be empty")
     if not np.all(np.isfinite(arr)):
-        raise InvalidInput(f"arrival_times: {arr[~np.isfinite(arr)][0]} is not finite [s]")
+        raise InvalidInput(f"arrival_times: arrival time {arr[~np.isfinite(arr)][0]} is not "
+                           "finite [s]")
     if np.any(arr <= t0):
         raise InvalidInput(f"arrival time {arr[arr <= t0][0]:g} s is not after the start "
                            f"t={t0:g} s")
