@@ -59,18 +59,22 @@ class BaselinePlan:
     unusable: str = ""
 
 
+def _anchors(fixed: Sequence[bool], i: int) -> tuple[int, list[int]]:
+    """The fixed waypoint before free waypoint ``i`` and those after it."""
+    anchors = [k for k, f in enumerate(fixed) if f]
+    return max(a for a in anchors if a < i), [a for a in anchors if a > i]
+
+
 def _initial_times(wps: Sequence[Waypoint], fixed: Sequence[bool]) -> list[float]:
     """Fill free times by path length between fixed ones (a tiny step after the last)."""
     dist = [0.0, *(math.dist(a.position, b.position) for a, b in itertools.pairwise(wps))]
     cum = np.cumsum(dist)
     times: list[float] = [0.0] * len(wps)
-    anchors = [i for i, f in enumerate(fixed) if f]
     for i in range(len(wps)):
         if fixed[i]:
             times[i] = float(wps[i].t)  # type: ignore[arg-type]
             continue
-        prev = max(a for a in anchors if a < i)
-        nxt = [a for a in anchors if a > i]
+        prev, nxt = _anchors(fixed, i)
         t_prev = float(wps[prev].t)  # type: ignore[arg-type]
         if nxt and cum[nxt[0]] > cum[prev]:
             t_next = float(wps[nxt[0]].t)  # type: ignore[arg-type]
@@ -139,13 +143,11 @@ def _broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory) -> str:
 def _targets(wps: Sequence[Waypoint], times: list[float], fixed: list[bool]) -> list[float]:
     """Fixed times as given; free ones scaled between their fixed neighbours."""
     out = list(times)
-    anchors = [i for i, f in enumerate(fixed) if f]
     for i in range(len(wps)):
         if fixed[i]:
             out[i] = float(wps[i].t)  # type: ignore[arg-type]
             continue
-        prev = max(a for a in anchors if a < i)
-        nxt = [a for a in anchors if a > i]
+        prev, nxt = _anchors(fixed, i)
         if not nxt:
             out[i] = out[prev] + (times[i] - times[prev])
             continue
@@ -220,8 +222,3 @@ def split_intervals(phases: Sequence[Phase], grid: int, minimum: int = 3) -> lis
         n = np.maximum(minimum, np.round(share * grid)).astype(int)
         counts += [int(v) for v in n]
     return counts
-
-
-def warp(plan: BaselinePlan) -> tuple[FloatArray, FloatArray]:
-    """Knots ``(mission time, baseline time)`` of the piecewise-linear time warp."""
-    return np.asarray(plan.targets, dtype=float), np.asarray(plan.times, dtype=float)
