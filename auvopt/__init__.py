@@ -6,6 +6,20 @@ optimisation planner (:func:`plan`) that returns the same :class:`Trajectory` ty
 
 from auvopt.baseline import check_path
 from auvopt.battery import Endurance, endurance
+from auvopt.environment import (
+    Cylinder,
+    DepthProfileCurrent,
+    DoubleGyre,
+    Environment,
+    FlatSeabed,
+    GriddedCurrent,
+    GriddedSeabed,
+    RankineVortex,
+    Seamount,
+    ShearCurrent,
+    Sphere,
+    UniformCurrent,
+)
 from auvopt.errors import (
     AuvoptError,
     InfeasibleMission,
@@ -28,9 +42,16 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AuvoptError",
+    "Cylinder",
+    "DepthProfileCurrent",
+    "DoubleGyre",
     "Endurance",
+    "Environment",
+    "FlatSeabed",
     "GliderParams",
     "GridData",
+    "GriddedCurrent",
+    "GriddedSeabed",
     "HoverParams",
     "InfeasibleMission",
     "InvalidInput",
@@ -39,13 +60,18 @@ __all__ = [
     "PlanOptions",
     "PlanWarning",
     "Planner",
+    "RankineVortex",
+    "Seamount",
+    "ShearCurrent",
     "SolverError",
     "SolverStats",
+    "Sphere",
     "Status",
     "StudyResult",
     "TorpedoParams",
     "TradeoffResult",
     "Trajectory",
+    "UniformCurrent",
     "Vehicle",
     "VehicleFileError",
     "VerificationError",

@@ -7,7 +7,7 @@ checker (``auvopt.verify``) has its own implementation.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -18,6 +18,8 @@ __all__ = [
     "glide_speed_range",
     "motion_power",
     "stall_speed",
+    "yaw_energy",
+    "yaw_power",
 ]
 
 
@@ -110,3 +112,56 @@ def motion_power(vehicle: Vehicle, vx: float, vy: float, vz: float) -> float:
         return 0.0
     theta = math.atan2(vz, uh)
     return abs(glide_buoyancy(m, speed, theta)) * abs(vz)
+
+
+def yaw_power(vehicle: Vehicle, rate: float) -> float:
+    """Power of turning at the yaw rate ``rate = dpsi/dt`` [rad/s]: ``k_yaw*|rate|^3`` [W].
+
+    Added to :func:`motion_power` by every planner (``Vehicle.k_yaw`` [W s^3/rad^3], 0 by
+    default, so turns cost nothing unless the vehicle says otherwise). A yaw change of
+    ``dpsi`` at a constant rate over ``dt`` s therefore costs
+    ``k_yaw*|dpsi|^3/dt^2`` [J].
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Supplies ``k_yaw``.
+    rate : float
+        Yaw rate [rad/s], either sign.
+
+    Returns
+    -------
+    float
+        Power [W], >= 0.
+    """
+    return vehicle.k_yaw * abs(rate) ** 3
+
+
+def yaw_energy(vehicle: Vehicle, knots: Sequence[Sequence[float]]) -> float:
+    """Yaw energy [J] of a piecewise-linear attitude through ``(t, yaw, pitch)`` knots.
+
+    ``E = sum over knot intervals of k_yaw*|r|^3*dt = k_yaw*|dpsi|^3/dt^2``, ``r = dpsi/dt``
+    the interval's constant yaw rate (:func:`yaw_power`); the yaw is the unwrapped one of
+    ``Trajectory.attitude_knots``. Intervals of zero duration (instantaneous attitude
+    changes) are skipped, and pitch changes cost nothing.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        Supplies ``k_yaw`` [W s^3/rad^3].
+    knots : sequence of (t, yaw, pitch)
+        Time-ordered knots [s, rad, rad] (rows of ``Trajectory.attitude_knots``).
+
+    Returns
+    -------
+    float
+        Energy [J], 0 when ``k_yaw = 0``.
+    """
+    if vehicle.k_yaw == 0.0:
+        return 0.0
+    total = 0.0
+    for (ta, ya, *_), (tb, yb, *_) in zip(knots, knots[1:]):
+        dt = float(tb) - float(ta)
+        if dt > 0.0:
+            total += yaw_power(vehicle, (float(yb) - float(ya)) / dt) * dt
+    return total

@@ -4,7 +4,10 @@ One row per waypoint: time, position, attitude, and the speed and power of the
 straight constant-velocity segment that *starts* at that waypoint (ns-3
 ``WaypointMobilityModel`` semantics). The last row (``stop``) has speed 0 and draws
 only hotel power. Power is ``motion_power(vehicle, vx, vy, vz) + hotel_power``
-(SPEC section 4), so an in-place manoeuvre shows hotel power only.
+(SPEC section 4), so an in-place manoeuvre shows hotel power only, plus for a vehicle
+with ``k_yaw > 0`` the segment's mean yaw power (its :func:`~auvopt.energy.yaw_energy`
+over the attitude knots inside the segment, divided by its duration); ``sum of power *
+duration`` is then the trajectory's energy.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from typing import IO
 
 import numpy as np
 
-from auvopt.energy import motion_power
+from auvopt.energy import motion_power, yaw_energy
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
@@ -62,6 +65,29 @@ def _segment_velocities(traj: Trajectory) -> np.ndarray:
     return np.vstack([vel, np.zeros((1, 3))])
 
 
+def _segment_yaw_power(traj: Trajectory, vehicle: Vehicle) -> np.ndarray:
+    """Mean yaw power of the segment starting at each waypoint, shape (n,) [W].
+
+    The yaw energy of the attitude knots inside ``[t_i, t_{i+1}]`` (the attitude at both
+    ends included) over ``t_{i+1} - t_i``; zero for zero-duration segments, the last
+    waypoint and a vehicle with ``k_yaw = 0``.
+    """
+    times = traj.times
+    out = np.zeros(len(times))
+    if vehicle.k_yaw == 0.0:
+        return out
+    knots = traj.attitude_knots
+    for i in range(len(times) - 1):
+        t0, t1 = float(times[i]), float(times[i + 1])
+        if t1 <= t0:
+            continue
+        inside = knots[(knots[:, 0] > t0) & (knots[:, 0] < t1)]
+        ends = np.column_stack([[t0, t1], traj.attitude([t0, t1], wrap=False)])
+        rows = np.vstack([ends[:1], inside, ends[1:]])
+        out[i] = yaw_energy(vehicle, rows.tolist()) / (t1 - t0)
+    return out
+
+
 def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
     """One row per waypoint of a trajectory.
 
@@ -77,7 +103,8 @@ def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
     list of dict
         Keys :data:`ROW_FIELDS`: ``time`` [s], ``x``, ``y``, ``z`` [m], ``yaw``, ``pitch``
         [rad] at the waypoint, ``speed`` [m/s] and ``power`` [W] of the segment that
-        starts there (``0`` and ``hotel_power`` on the last row), ``action`` (str).
+        starts there (propulsion, hotel and mean yaw power; ``0`` and ``hotel_power`` on
+        the last row), ``action`` (str).
 
     Raises
     ------
@@ -88,6 +115,7 @@ def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
     times = traj.times
     attitude = traj.attitude(times)
     vel = _segment_velocities(traj)
+    yaw = _segment_yaw_power(traj, vehicle)
     rows: list[Row] = []
     for i, (t, p, a, v) in enumerate(zip(times, traj.points, attitude, vel, strict=True)):
         vx, vy, vz = (float(c) for c in v)
@@ -95,7 +123,7 @@ def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
             "time": float(t), "x": float(p[0]), "y": float(p[1]), "z": float(p[2]),
             "yaw": float(a[0]), "pitch": float(a[1]),
             "speed": math.sqrt(vx * vx + vy * vy + vz * vz),
-            "power": motion_power(vehicle, vx, vy, vz) + vehicle.hotel_power,
+            "power": motion_power(vehicle, vx, vy, vz) + vehicle.hotel_power + float(yaw[i]),
             "action": traj.actions[i],
         })
     return rows

@@ -12,9 +12,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
 from auvopt.execution import parse_engine, run_tasks
-from auvopt.nlp.planner import _options, default_planner, plan
+from auvopt.nlp.planner import _options, check_environment, default_planner, plan
 from auvopt.nlp.problem import PlanOptions
 from auvopt.nlp.sweep import SweepPoint, sweep
 from auvopt.trajectory import Trajectory
@@ -39,6 +40,7 @@ class SweepTask:
     options: PlanOptions
     warm: bool = True
     warm_solver: str = "ipopt"
+    environment: Environment | None = None
 
     @property
     def size(self) -> int:
@@ -48,7 +50,8 @@ class SweepTask:
     def run(self) -> list[SweepPoint]:
         """Solve the chunk in this process (its planner cache builds the NLP once)."""
         return sweep(default_planner(), self.vehicle, self.start, self.stop, self.durations,
-                     self.options, warm=self.warm, warm_solver=self.warm_solver)
+                     self.options, warm=self.warm, warm_solver=self.warm_solver,
+                     environment=self.environment)
 
     def failed(self, message: str) -> list[SweepPoint]:
         """Every point of the chunk reported as an error."""
@@ -59,8 +62,7 @@ class SweepTask:
 def chunks(task: SweepTask, n: int) -> list[SweepTask]:
     """Split a sweep into ``n`` contiguous chunks (warm starts survive inside each)."""
     parts = [p for p in np.array_split(np.asarray(task.durations), max(1, n)) if len(p)]
-    return [SweepTask(task.vehicle, task.start, task.stop, tuple(map(float, p)), task.options,
-                      task.warm, task.warm_solver) for p in parts]
+    return [replace(task, durations=tuple(map(float, p))) for p in parts]
 
 
 @dataclass(frozen=True)
@@ -232,8 +234,8 @@ def _check_times(times: Sequence[float], t0: float) -> FloatArray:
     return np.sort(arr)
 
 
-def _anchors(vehicle: Vehicle, start: Waypoint, stop: Waypoint, opts: PlanOptions
-             ) -> tuple[float, float | None, float | None]:
+def _anchors(vehicle: Vehicle, start: Waypoint, stop: Waypoint, opts: PlanOptions,
+             environment: Environment | None) -> tuple[float, float | None, float | None]:
     """Earliest arrival, and the energy-optimal arrival and energy (hotel power only).
 
     The battery does not bound the anchors: flat out may exceed it where slower points
@@ -241,12 +243,12 @@ def _anchors(vehicle: Vehicle, start: Waypoint, stop: Waypoint, opts: PlanOption
     """
     vehicle = replace(vehicle, battery_capacity=math.inf)
     fast = plan(vehicle, [start, stop.at(None)], objective="time", grid=opts.grid,
-                solver=opts.solver)
+                solver=opts.solver, environment=environment)
     earliest = float(start.t) + fast.duration  # type: ignore[arg-type]
     if vehicle.hotel_power <= 0:
         return earliest, None, None
     best = plan(vehicle, [start, stop.at(None)], objective="energy", grid=opts.grid,
-                solver=opts.solver)
+                solver=opts.solver, environment=environment)
     return earliest, float(start.t) + best.duration, best.energy  # type: ignore[arg-type]
 
 
@@ -255,7 +257,7 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
              horizon: float | None = None, engine: str = "auto", workers: int | None = None,
              scheduler: object = None, progress: bool | None = None,
              warm_solver: str = "ipopt", warm: bool = True, chunk_size: int = 25,
-             **options: Any) -> TradeoffResult:
+             environment: Environment | None = None, **options: Any) -> TradeoffResult:
     """Energy-optimal trajectories of one leg for a range of arrival times.
 
     Each point minimises ``E = integral (P + P_hotel) dt`` [J] with the arrival fixed at
@@ -290,6 +292,9 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     chunk_size : int
         Arrival times per task; each task warm-starts along its chunk. The chunks are the
         same on every engine, so every engine gives the same results.
+    environment : Environment, optional
+        Currents, seabed and no-go zones (see :func:`auvopt.plan`); the earliest arrival
+        and every point are planned in it.
     **options
         :class:`~auvopt.nlp.problem.PlanOptions` (``grid``, ``solver``, ...).
 
@@ -299,6 +304,7 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         Infeasible times are kept, with status ``"infeasible"``.
     """
     opts = _options(options)
+    env = check_environment(environment)
     parse_engine(engine, scheduler, 0)  # reject bad arguments before any solve
     check_leg(start, stop)
     check_workers(workers)
@@ -313,10 +319,11 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     t0 = float(start.t) if start.t is not None else math.nan
     if math.isnan(t0):
         raise InvalidInput("the start waypoint needs a time")
-    earliest, t_opt, e_opt = _anchors(vehicle, start, stop, opts)
+    earliest, t_opt, e_opt = _anchors(vehicle, start, stop, opts, env)
     times = (arrival_grid(earliest, t0, n, horizon, t_opt) if arrival_times is None
              else _check_times(arrival_times, t0))
-    task = SweepTask(vehicle, start, stop.at(None), tuple(times - t0), opts, warm, warm_solver)
+    task = SweepTask(vehicle, start, stop.at(None), tuple(times - t0), opts, warm, warm_solver,
+                     env)
     eng = parse_engine(engine, scheduler, len(times))
     parts = chunks(task, math.ceil(len(times) / chunk_size))
     points = [p for chunk in run_tasks(parts, eng, workers=workers, scheduler=scheduler,

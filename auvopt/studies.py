@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
 from auvopt.execution import parse_engine, run_tasks
 from auvopt.fronts import (
@@ -29,7 +30,7 @@ from auvopt.fronts import (
     check_workers,
     chunks,
 )
-from auvopt.nlp.planner import _options
+from auvopt.nlp.planner import _options, check_environment
 from auvopt.nlp.sweep import SweepPoint
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
@@ -125,7 +126,7 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
           arrival_times: Sequence[float] | None = None, *, n: int = 20,
           engine: str = "auto", workers: int | None = None, scheduler: object = None,
           chunk_size: int = 25, progress: bool | None = None, warm_solver: str = "ipopt",
-          **options: Any) -> StudyResult:
+          environment: Environment | None = None, **options: Any) -> StudyResult:
     """Energy-vs-arrival-time fronts of every vehicle on every mission.
 
     Parameters
@@ -140,6 +141,8 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
         As in :func:`auvopt.tradeoff`; ``auto`` uses worker processes from 200 points up.
     chunk_size : int
         Arrival times per task (each task warm-starts along its chunk).
+    environment : Environment, optional
+        Currents, seabed and no-go zones, shared by every mission (see :func:`auvopt.plan`).
     **options
         :class:`~auvopt.nlp.problem.PlanOptions`.
 
@@ -148,6 +151,7 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
     StudyResult
     """
     opts = _options(options)
+    env = check_environment(environment)
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     named = _named(missions)
@@ -166,10 +170,11 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
             t0 = float(start.t) if start.t is not None else math.nan
             if math.isnan(t0):
                 raise InvalidInput(f"mission {name}: the start waypoint needs a time")
-            earliest, t_opt, e_opt = _anchors(veh, start, stop, opts)
+            earliest, t_opt, e_opt = _anchors(veh, start, stop, opts, env)
             times = (arrival_grid(earliest, t0, n, None, t_opt) if arrival_times is None
                      else _check_times(arrival_times, t0))
-            task = SweepTask(veh, start, stop.at(None), tuple(times - t0), opts, True, warm_solver)
+            task = SweepTask(veh, start, stop.at(None), tuple(times - t0), opts, True, warm_solver,
+                             env)
             plans[(veh.name, name)] = (task, t0, earliest, t_opt, e_opt)
     total = sum(p[0].size for p in plans.values())
     eng = parse_engine(engine, scheduler, total)

@@ -1,9 +1,10 @@
 """Vehicle descriptions: immutable data, one small parameter block per kind.
 
 A :class:`Vehicle` holds the limits every kind shares (depth, speeds, yaw rate, hotel
-power, battery) and a kind-specific block: :class:`HoverParams` (Typhoon, MARTA),
-:class:`TorpedoParams` (Remus) or :class:`GliderParams` (SeaGlider). Vehicles are read
-from TOML files by :func:`auvopt.load_vehicle`. All quantities are SI.
+power, battery, the optional surge acceleration bounds and yaw power constant) and a
+kind-specific block: :class:`HoverParams` (Typhoon, MARTA), :class:`TorpedoParams`
+(Remus) or :class:`GliderParams` (SeaGlider). Vehicles are read from TOML files by
+:func:`auvopt.load_vehicle`. All quantities are SI.
 """
 
 from __future__ import annotations
@@ -113,6 +114,9 @@ class GliderParams:
 
 ModelParams = HoverParams | TorpedoParams | GliderParams
 
+_MAY_BE_INF = frozenset({"battery_capacity", "max_acceleration", "max_deceleration"})
+"""Vehicle options for which ``inf`` means no limit."""
+
 _KIND_OF = {HoverParams: Kind.HOVER, TorpedoParams: Kind.TORPEDO, GliderParams: Kind.GLIDER}
 
 
@@ -137,6 +141,20 @@ class Vehicle:
         Constant electronics power [W], drawn always; 0 by default.
     battery_capacity : float
         Usable energy [J]; ``inf`` (unlimited) by default.
+    max_acceleration : float
+        Bound on the rate at which the surge speed grows [m/s^2]: the horizontal surge
+        speed ``u_h`` of a hover vehicle, the speed ``v`` along the body axis of a
+        torpedo. ``inf`` (no limit) by default. With a finite bound the vehicle starts and
+        ends the mission at rest. Not supported for a glider, whose speed follows its
+        buoyancy. Enforced by the optimisation planner and the verifier; the rule-based
+        baseline ignores it.
+    max_deceleration : float
+        Bound on the rate at which the surge speed falls [m/s^2]; ``inf`` by default (a
+        vehicle file defaults it to its ``max_acceleration``).
+    k_yaw : float
+        Yaw power constant [W s^3/rad^3]: turning at yaw rate ``r = dpsi/dt`` [rad/s]
+        adds ``P += k_yaw*|r|^3`` [W] to the propulsion power, every kind. 0 (turns cost
+        nothing) by default.
     model : HoverParams or TorpedoParams or GliderParams
         The kind-specific parameters.
     description, source : str
@@ -154,6 +172,9 @@ class Vehicle:
     model: ModelParams
     hotel_power: float = 0.0
     battery_capacity: float = math.inf
+    max_acceleration: float = math.inf
+    max_deceleration: float = math.inf
+    k_yaw: float = 0.0
     description: str = ""
     source: str = ""
     file: str = ""
@@ -169,7 +190,9 @@ class Vehicle:
         """A copy with some parameters replaced, shared or kind-specific.
 
         Unknown names raise :class:`~auvopt.InvalidInput` listing the known ones;
-        values are checked as a vehicle file's would be (finite, non-negative).
+        values are checked as a vehicle file's would be (finite, non-negative; ``inf`` is
+        allowed for ``battery_capacity``, ``max_acceleration`` and ``max_deceleration``,
+        where it means no limit), then by :meth:`check_limits`.
         """
         shared = {f.name for f in dataclasses.fields(self)} - {"name", "kind", "model",
                                                                "description", "source", "file"}
@@ -183,7 +206,11 @@ class Vehicle:
         for key, value in overrides.items():
             if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
                 raise InvalidInput(f"vehicle option {key} must be a number, got {value!r}")
-            if math.isnan(value) or value < 0 or (math.isinf(value) and key != "battery_capacity"):
+            if key in _MAY_BE_INF:
+                if math.isnan(value) or value < 0:
+                    raise InvalidInput(f"vehicle option {key} must be >= 0 (inf: no limit), "
+                                       f"got {value}")
+            elif math.isnan(value) or value < 0 or math.isinf(value):
                 raise InvalidInput(f"vehicle option {key} must be finite and >= 0, got {value}")
         own: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in specific}
         common: dict[str, Any] = {k: float(v) for k, v in overrides.items() if k in shared}
@@ -193,15 +220,17 @@ class Vehicle:
 
     def check_limits(self) -> None:
         """The rules of a vehicle file on the values: limits and constants > 0 (except
-        ``hotel_power``, ``min_speed`` and ``min_turn_radius``, >= 0), ``cruise_speed <=
-        max_speed``, ``min_speed <= max_speed``, ``min_pitch <= max_pitch < pi/2``.
+        ``hotel_power``, ``min_speed``, ``min_turn_radius`` and ``k_yaw``, >= 0),
+        ``cruise_speed <= max_speed``, ``min_speed <= max_speed``, ``min_pitch <= max_pitch
+        < pi/2``; ``max_acceleration`` and ``max_deceleration`` > 0 and may be ``inf`` (no
+        limit), which they must be for a glider (its speed follows the buoyancy).
 
         Raises
         ------
         InvalidInput
             Naming the parameter, its value and the rule.
         """
-        may_be_zero = {"hotel_power", "min_speed", "min_turn_radius"}
+        may_be_zero = {"hotel_power", "min_speed", "min_turn_radius", "k_yaw"}
         values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
                   if isinstance(getattr(self, f.name), float)}
         values.update({f.name: getattr(self.model, f.name)
@@ -219,3 +248,11 @@ class Vehicle:
         if values.get("max_pitch", 0.0) >= math.pi / 2:
             raise InvalidInput(f"vehicle {self.name!r}: max_pitch={values['max_pitch']:g} rad "
                                f"must be below pi/2")
+        if self.kind is Kind.GLIDER:
+            for key in ("max_acceleration", "max_deceleration"):
+                bound = float(getattr(self, key))
+                if math.isfinite(bound):
+                    raise InvalidInput(
+                        f"vehicle {self.name!r}: {key}={bound:g} m/s^2 is not supported for "
+                        f"a glider, whose speed follows its buoyancy; leave {key} at inf "
+                        f"(no limit)")

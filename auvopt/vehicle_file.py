@@ -1,10 +1,22 @@
 """Vehicle files: TOML in, a validated frozen :class:`~auvopt.Vehicle` out.
 
 A vehicle file has the text keys ``name``, ``kind``, ``description`` and ``source`` and
-the tables ``[limits]``, ``[power]`` and, for a glider, ``[glide]``. Every number carries
-its SI unit in its key's name (``max_speed_m_s``). Which keys a kind takes, which are
-optional, their defaults and their admissible ranges are one table, :data:`_SCHEMA`;
-every fault raises :class:`~auvopt.VehicleFileError` naming the file and the dotted key.
+the tables ``[limits]``, ``[power]``, for a glider ``[glide]``, and the optional
+``[dynamics]``. Every number of ``[limits]``, ``[power]`` and ``[glide]`` carries its SI
+unit in its key's name (``max_speed_m_s``). Which keys a kind takes, which are optional,
+their defaults and their admissible ranges are one table, :data:`_SCHEMA`; every fault
+raises :class:`~auvopt.VehicleFileError` naming the file and the dotted key.
+
+``[dynamics]`` (optional, every key optional; absent means the paper's model)::
+
+    [dynamics]
+    max_acceleration = 0.5   # surge speed increase bound [m/s^2]; default inf (no limit)
+    max_deceleration = 1.0   # surge speed decrease bound [m/s^2]; default max_acceleration
+    k_yaw = 2.0              # yaw power P += k_yaw*|r|^3 [W s^3/rad^3]; default 0
+
+The two accelerations must be > 0 and may be ``inf``; a glider takes neither (its speed
+follows its buoyancy), except as ``inf``. ``k_yaw`` must be finite and >= 0 and applies to
+every kind.
 
 The bundled vehicles (Typhoon, MARTA, Remus, SeaGlider; SPEC section 3) ship inside the
 package as ``auvopt.vehicle_files``.
@@ -70,6 +82,11 @@ class _Key:
         A pitch angle: must also be < pi/2.
     scale : float
         Factor from the file's unit to SI (3600 for Wh to J).
+    inf_ok : bool
+        Whether ``inf`` is admissible (it means no limit).
+    default_from : str or None
+        When the key is absent, take the value of this other field (which comes earlier
+        in :data:`_SCHEMA`) instead of ``default``.
     """
 
     section: str
@@ -80,6 +97,8 @@ class _Key:
     zero_ok: bool = False
     angle: bool = False
     scale: float = 1.0
+    inf_ok: bool = False
+    default_from: str | None = None
 
     @property
     def dotted(self) -> str:
@@ -108,6 +127,11 @@ _SCHEMA: tuple[_Key, ...] = (
     _Key("glide", "polar_c", "polar_c", _GLIDER),
     _Key("glide", "water_density_kg_m3", "water_density", _GLIDER),
     _Key("glide", "hull_length_m", "hull_length", _GLIDER),
+    _Key("dynamics", "max_acceleration", "max_acceleration", _ALL, default=math.inf,
+         inf_ok=True),
+    _Key("dynamics", "max_deceleration", "max_deceleration", _ALL, default=math.inf,
+         inf_ok=True, default_from="max_acceleration"),
+    _Key("dynamics", "k_yaw", "k_yaw", _ALL, default=0.0, zero_ok=True),
 )
 """Every numeric key, the kinds that take it, its default and its admissible range."""
 
@@ -220,6 +244,10 @@ def _number(spec: _Key, table: Mapping[str, Any], file: str) -> float:
             file, spec.dotted, f"must be a number, got {_type_name(value)} {value!r}"
         )
     x = float(value)
+    if spec.inf_ok:  # a bound that inf switches off
+        if not x > 0:
+            raise VehicleFileError(file, spec.dotted, f"must be > 0 (inf: no limit), got {x}")
+        return x * spec.scale
     if not math.isfinite(x):
         hint = " (leave the key out for an unlimited battery)" if spec.default == math.inf else ""
         raise VehicleFileError(file, spec.dotted, f"must be finite, got {x}{hint}")
@@ -241,14 +269,35 @@ def _check_order(values: Mapping[str, float], keys: Mapping[str, _Key], file: st
             )
 
 
+def _check_glider_dynamics(kind: Kind, values: Mapping[str, float],
+                           keys: Mapping[str, _Key], file: str) -> None:
+    """A glider's speed follows its buoyancy: no finite acceleration bound."""
+    if kind is not Kind.GLIDER:
+        return
+    for attr in ("max_acceleration", "max_deceleration"):
+        if math.isfinite(values[attr]):
+            raise VehicleFileError(
+                file, keys[attr].dotted,
+                f"{values[attr]} m/s^2 is not supported for a glider, whose speed follows "
+                f"its buoyancy; leave the key out (no limit)",
+            )
+
+
 def _build(data: Mapping[str, Any], file: str) -> Vehicle:
     """Validate parsed TOML against :data:`_SCHEMA` and build the :class:`Vehicle`."""
     kind = _kind(data, file)
     tables = _tables(data, kind, file)
     name, description, source = (_text(data, k, file) for k in ("name", "description", "source"))
     keys = {spec.attr: spec for spec in _schema(kind)}
-    values = {attr: _number(spec, tables[spec.section], file) for attr, spec in keys.items()}
+    values: dict[str, float] = {}
+    for attr, spec in keys.items():
+        table = tables[spec.section]
+        if spec.default_from is not None and spec.key not in table:
+            values[attr] = values[spec.default_from]
+        else:
+            values[attr] = _number(spec, table, file)
     _check_order(values, keys, file)
+    _check_glider_dynamics(kind, values, keys, file)
     model = _MODEL_CLASS[kind](**{a: v for a, v in values.items() if a not in _VEHICLE_FIELDS})
     shared = {a: v for a, v in values.items() if a in _VEHICLE_FIELDS}
     return Vehicle(name=name, kind=kind, model=model, description=description, source=source,

@@ -26,6 +26,32 @@ Tolerances are stated in :class:`Tolerances`. Two derived quantities are used th
   horizontally* when the same holds for the horizontal parts. A segment that does not
   move is a hold (an in-place manoeuvre): it draws hotel power only.
 
+With an :class:`~auvopt.environment.Environment` (issue 7; the maths in detail in
+:mod:`auvopt.verify_environment`):
+
+- current: segment ``i`` is a straight ground chord flown at ``g = dp / dt`` while the
+  water moves at ``c = c(p_mid, t_mid)``, the field's numpy ``velocity`` at the chord's
+  midpoint ``p_mid = (p_i + p_{i+1}) / 2``, ``t_mid = (t0 + t1) / 2``. Every vehicle
+  limit, the heading and pitch alignment, the glider's stall and buoyancy, the turn
+  radius, the acceleration limits and the power use the *water-relative* velocity
+  ``v_w = g - c`` and displacement ``dp_w = dp - c dt`` in place of ``v`` and ``dp``
+  (so *moves* and *hold* refer to ``v_w``: a hold drifts with the water). The mission
+  waypoints, position jumps and the re-simulation stay on the ground path;
+- seabed and zones are checked at the samples (every waypoint, every knot time inside a
+  timed segment, the interior points ``t0 + dt*k/(n+1)``, positions on the ground
+  chords): ``z <= floor(x, y) + tol.depth`` with ``floor = seabed depth - min_altitude``,
+  and every zone's exact clearance ``>= -tol.position * max(1, max |coordinate|)``.
+
+Vehicle options (off by default): acceleration limits ``a_max``, ``d_max`` on the surge
+speed (torpedo ``s = |v_w|``, hover ``s = |v_w,h|``, the mean speed of each timed
+segment) require, for consecutive timed segments ``j``, ``k`` and with the vehicle at
+rest before the first and after the last, ``s_k - s_j <= a_max (dt_j + dt_k) / 2`` and
+``s_j - s_k <= d_max (dt_j + dt_k) / 2``; the yaw power ``k_yaw |r|^3`` adds
+``k_yaw * sum |dpsi/dt|^3 dt`` over the attitude-knot intervals to the energy.
+
+Without an environment (or with a calm one) and without the options every result is
+exactly that of the checks above.
+
 Every failed check becomes a :class:`Violation` that names the limit, the offending value,
 the bound and the time; :func:`verify` returns them all in a :class:`VerificationReport`.
 """
@@ -33,15 +59,30 @@ the bound and the time; :func:`verify` returns them all in a :class:`Verificatio
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, fields
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from auvopt import verify_environment as venv
+from auvopt.environment import Environment
 from auvopt.errors import InvalidInput, VerificationError
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import GliderParams, HoverParams, TorpedoParams, Vehicle
+from auvopt.verify_core import (
+    DEFAULT_TOLERANCES,
+    BoolArray,
+    FloatArray,
+    Segments,
+    Tolerances,
+    Violation,
+    flag,
+    make_segments,
+    segment_of,
+    worst_per_segment,
+    wrap,
+)
 from auvopt.waypoint import Waypoint
 
 __all__ = [
@@ -53,43 +94,7 @@ __all__ = [
     "verify",
 ]
 
-FloatArray = NDArray[np.float64]
-BoolArray = NDArray[np.bool_]
-
 _MAX_LISTED = 5  # violations quoted in the VerificationError message
-
-
-@dataclass(frozen=True)
-class Violation:
-    """One failed check.
-
-    Attributes
-    ----------
-    name : str
-        The limit or condition that failed (``"max_speed"``, ``"max_depth"``, ``"stall"``,
-        ``"energy"`` ...; the full list is in :func:`verify`).
-    value : float
-        The offending value, in the unit of the limit (``nan`` where none exists, e.g. for
-        a non-finite number).
-    bound : float
-        The limit it was compared with (for a tolerance check: the tolerance).
-    time : float
-        When it happens [s]: the sample, knot or segment start time.
-    detail : str
-        Where and how, in words.
-    """
-
-    name: str
-    value: float
-    bound: float
-    time: float
-    detail: str = ""
-
-    def __str__(self) -> str:
-        return (
-            f"{self.name}: value {self.value:.9g} vs bound {self.bound:.9g} "
-            f"at t = {self.time:.9g} s ({self.detail})"
-        )
 
 
 @dataclass(frozen=True)
@@ -139,65 +144,6 @@ class VerificationReport:
             f"{shown}{tail}"
         )
 
-
-@dataclass(frozen=True)
-class Tolerances:
-    """Stated tolerances of :func:`verify` (all non-negative, SI units).
-
-    Attributes
-    ----------
-    position : float
-        Boundary conditions and displacements: a position error ``e`` (infinity norm)
-        passes when ``e <= position * max(1, |c|)``, ``|c|`` the largest absolute
-        coordinate involved [m per m of scale]. Default 1e-6.
-    time : float
-        Start/end times and allowed pitch-jump times: ``|dt| <= time * max(1, |t|)``
-        [s per s of scale]. Default 1e-9.
-    depth : float
-        ``-depth <= z <= max_depth + depth`` [m]. Default 1e-6.
-    speed_rtol : float
-        Speed bounds: ``|dp| <= v_max * dt * (1 + speed_rtol) + eps`` and
-        ``|dp| >= v_min * dt * (1 - speed_rtol) - eps``. Default 1e-6.
-    angle : float
-        Angle bounds (``|theta| <= max_pitch + angle``, ``|theta| >= min_pitch - angle``)
-        and the largest attitude step that is not a jump [rad]. Default 1e-6.
-    rate_rtol : float
-        Rate bounds: ``|d angle| <= rate_max * dt * (1 + rate_rtol) + angle``.
-        Default 1e-6.
-    buoyancy_rtol : float
-        ``|B| <= max_buoyancy * (1 + buoyancy_rtol)``; also the relative slack on the
-        stall discriminant. Default 1e-6.
-    energy_rtol : float
-        ``|E_claimed - E| <= energy_rtol * max(1, |E|)`` and
-        ``E <= battery_capacity + energy_rtol * max(1, battery_capacity)`` [J]. Default 1e-6.
-    heading_align : float
-        Yaw (and pitch, for torpedo and glider) against the direction of motion, wrapped
-        difference at the segment's mid time [rad]. Default 1e-4.
-    still_speed : float
-        A segment whose speed is at most this is a hold [m/s]. Default 1e-9.
-    """
-
-    position: float = 1e-6
-    time: float = 1e-9
-    depth: float = 1e-6
-    speed_rtol: float = 1e-6
-    angle: float = 1e-6
-    rate_rtol: float = 1e-6
-    buoyancy_rtol: float = 1e-6
-    energy_rtol: float = 1e-6
-    heading_align: float = 1e-4
-    still_speed: float = 1e-9
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InvalidInput(f"Tolerances.{f.name} must be a number, got {value!r}")
-            if not (math.isfinite(value) and value >= 0.0):
-                raise InvalidInput(f"Tolerances.{f.name} must be finite and >= 0, got {value}")
-
-
-DEFAULT_TOLERANCES = Tolerances()
 
 
 def steady_glide_buoyancy(
@@ -250,96 +196,6 @@ def steady_glide_buoyancy(
     return out, stalled
 
 
-# ----------------------------------------------------------------------------------------
-# internal helpers
-
-
-def _wrap(a: FloatArray) -> FloatArray:
-    """Wrap angles to (-pi, pi]."""
-    out: FloatArray = np.pi - np.mod(np.pi - a, 2.0 * np.pi)
-    return out
-
-
-def _flag(
-    name: str,
-    bad: BoolArray,
-    value: ArrayLike,
-    bound: ArrayLike,
-    time: ArrayLike,
-    where: Callable[[int], str],
-) -> list[Violation]:
-    """One :class:`Violation` per True entry of ``bad`` (value/bound/time broadcast)."""
-    idx = np.flatnonzero(bad)
-    if idx.size == 0:
-        return []
-    v = np.broadcast_to(np.asarray(value, dtype=float), bad.shape)
-    b = np.broadcast_to(np.asarray(bound, dtype=float), bad.shape)
-    t = np.broadcast_to(np.asarray(time, dtype=float), bad.shape)
-    return [Violation(name, float(v[i]), float(b[i]), float(t[i]), where(int(i))) for i in idx]
-
-
-@dataclass(frozen=True)
-class _Segments:
-    """Constant-velocity segments between consecutive waypoints, shape (n-1,) each."""
-
-    t0: FloatArray
-    t1: FloatArray
-    dt: FloatArray
-    dp: FloatArray  # (n-1, 3)
-    vel: FloatArray  # (n-1, 3), zero where dt == 0
-    eps: FloatArray  # displacement tolerance [m]
-    moving: BoolArray
-    moving_h: BoolArray
-
-    @property
-    def timed(self) -> BoolArray:
-        out: BoolArray = self.dt > 0.0
-        return out
-
-    @property
-    def mid(self) -> FloatArray:
-        out: FloatArray = 0.5 * (self.t0 + self.t1)
-        return out
-
-    @property
-    def dist(self) -> FloatArray:
-        out: FloatArray = np.linalg.norm(self.dp, axis=1)
-        return out
-
-    @property
-    def dist_h(self) -> FloatArray:
-        out: FloatArray = np.hypot(self.dp[:, 0], self.dp[:, 1])
-        return out
-
-    @property
-    def speed(self) -> FloatArray:
-        out: FloatArray = np.linalg.norm(self.vel, axis=1)
-        return out
-
-    @property
-    def speed_h(self) -> FloatArray:
-        out: FloatArray = np.hypot(self.vel[:, 0], self.vel[:, 1])
-        return out
-
-    def where(self, i: int) -> str:
-        return f"segment {i}, {self.t0[i]:.9g} s to {self.t1[i]:.9g} s"
-
-
-def _segments(times: FloatArray, points: FloatArray, tol: Tolerances) -> _Segments:
-    """Split the waypoint list into segments and classify holds and moves."""
-    dt = np.diff(times)
-    dp = np.diff(points, axis=0)
-    timed = dt > 0.0
-    vel = np.divide(dp, dt[:, None], out=np.zeros_like(dp), where=timed[:, None])
-    scale = np.maximum(np.abs(points[:-1]).max(axis=1), np.abs(points[1:]).max(axis=1))
-    eps = tol.position * np.maximum(1.0, scale)
-    dist, dist_h = np.linalg.norm(dp, axis=1), np.hypot(dp[:, 0], dp[:, 1])
-    speed, speed_h = np.linalg.norm(vel, axis=1), np.hypot(vel[:, 0], vel[:, 1])
-    moving = timed & (speed > tol.still_speed) & (dist > eps)
-    moving_h = timed & (speed_h > tol.still_speed) & (dist_h > eps)
-    return _Segments(times[:-1], times[1:], dt, dp, vel, eps, moving, moving_h)
-
-
 def _knots_usable(traj: Trajectory) -> list[Violation]:
     """Shape, finiteness and time order of ``attitude_knots``; empty list when usable."""
     k = np.asarray(traj.attitude_knots)
@@ -360,12 +216,12 @@ def _check_waypoints_finite(traj: Trajectory) -> list[Violation]:
     """Waypoint times (None becomes nan) and positions finite, times non-decreasing."""
     times, points = traj.times, traj.points
     bad = ~(np.isfinite(times) & np.all(np.isfinite(points), axis=1))
-    out = _flag("finite", bad, math.nan, math.nan, times,
-                lambda i: f"waypoint {i} has a non-finite time or coordinate")
+    out = flag("finite", bad, math.nan, math.nan, times,
+               lambda i: f"waypoint {i} has a non-finite time or coordinate")
     if not out:
         back = np.diff(times) < 0.0
-        out = _flag("time_order", back, times[1:], times[:-1], times[:-1],
-                    lambda i: f"waypoint {i + 1} is earlier than waypoint {i}")
+        out = flag("time_order", back, times[1:], times[:-1], times[:-1],
+                   lambda i: f"waypoint {i + 1} is earlier than waypoint {i}")
     return out
 
 
@@ -485,7 +341,7 @@ def _check_initial_attitude(vehicle: Vehicle, traj: Trajectory, mission: Sequenc
     yaw0, pitch0 = traj.attitude(traj.start_time)[0]
     out = []
     if candidates:
-        errs = [abs(float(_wrap(np.array(yaw0 - math.atan2(w.y - y0, w.x - x0)))))
+        errs = [abs(float(wrap(np.array(yaw0 - math.atan2(w.y - y0, w.x - x0)))))
                 for w in candidates]
         err, want = min(errs), math.atan2(candidates[-1].y - y0, candidates[-1].x - x0)
         if err > tol.heading_align:
@@ -516,35 +372,21 @@ def _sample_times(times: FloatArray, knot_times: FloatArray, n: int
     interior = times[seg] + dt[seg] * frac
     kt = knot_times[(knot_times >= times[0]) & (knot_times <= times[-1])]
     return np.unique(np.concatenate([times, kt, interior])), interior, seg
-
-
-def _segment_of(times: FloatArray, t: FloatArray) -> NDArray[np.intp]:
-    """Index of the segment whose start is the last waypoint time ``<= t``."""
-    idx: NDArray[np.intp] = np.clip(np.searchsorted(times, t, side="right") - 1,
-                                    0, len(times) - 2)
-    return idx
-
-
 def _check_depth(vehicle: Vehicle, traj: Trajectory, samples: FloatArray, tol: Tolerances
                  ) -> list[Violation]:
     """``-depth <= z(t) <= max_depth + depth`` at every sample; the worst per segment."""
     z = traj.positions(samples)[:, 2]
-    seg = _segment_of(traj.times, samples)
+    seg = segment_of(traj.times, samples)
     out = []
     for name, excess, bound in (("min_depth", -z, 0.0),
                                 ("max_depth", z - vehicle.max_depth, vehicle.max_depth)):
-        bad = excess > tol.depth
-        idx = np.flatnonzero(bad)
-        worst = idx[np.lexsort((-excess[idx], seg[idx]))]
-        _, first = np.unique(seg[worst], return_index=True)
-        keep = np.zeros_like(bad)
-        keep[worst[first]] = True
-        out += _flag(name, keep, z, bound, samples,
-                     lambda i: f"depth z = {z[i]:.9g} m in segment {seg[i]}")
+        keep = worst_per_segment(excess, excess > tol.depth, seg)
+        out += flag(name, keep, z, bound, samples,
+                    lambda i: f"depth z = {z[i]:.9g} m in segment {seg[i]}")
     return out
 
 
-def _check_resimulation(traj: Trajectory, seg: _Segments, interior: FloatArray,
+def _check_resimulation(traj: Trajectory, seg: Segments, interior: FloatArray,
                         seg_of: NDArray[np.intp], tol: Tolerances) -> list[Violation]:
     """``positions(t)`` and ``velocities(t)`` agree with the waypoints.
 
@@ -555,72 +397,72 @@ def _check_resimulation(traj: Trajectory, seg: _Segments, interior: FloatArray,
     points = traj.points
     expect = points[seg_of] + (interior - seg.t0[seg_of])[:, None] * seg.vel[seg_of]
     err = np.max(np.abs(traj.positions(interior) - expect), axis=1)
-    out = _flag("positions", err > seg.eps[seg_of], err, seg.eps[seg_of], interior,
-                lambda i: f"Trajectory.positions disagrees with the waypoints in segment "
+    out = flag("positions", err > seg.eps[seg_of], err, seg.eps[seg_of], interior,
+               lambda i: f"Trajectory.positions disagrees with the waypoints in segment "
                           f"{seg_of[i]}")
     timed = np.flatnonzero(seg.timed)
     verr = np.max(np.abs(traj.velocities(seg.mid[timed]) - seg.vel[timed]), axis=1)
     vallow = tol.speed_rtol * np.maximum(1.0, seg.speed[timed])
-    out += _flag("velocities", verr > vallow, verr, vallow, seg.mid[timed],
-                 lambda i: f"Trajectory.velocities disagrees with the waypoints in "
+    out += flag("velocities", verr > vallow, verr, vallow, seg.mid[timed],
+                lambda i: f"Trajectory.velocities disagrees with the waypoints in "
                            f"segment {timed[i]}")
     return out
 
 
-def _check_position_jumps(seg: _Segments) -> list[Violation]:
+def _check_position_jumps(seg: Segments) -> list[Violation]:
     """Two waypoints at the same time must be at the same place (within ``eps``)."""
     jump = np.max(np.abs(seg.dp), axis=1)
-    return _flag("position_jump", ~seg.timed & (jump > seg.eps), jump, seg.eps, seg.t0,
-                 lambda i: f"waypoints {i} and {i + 1} share a time but not a position")
+    return flag("position_jump", ~seg.timed & (jump > seg.eps), jump, seg.eps, seg.t0,
+                lambda i: f"waypoints {i} and {i + 1} share a time but not a position")
 
 
 # ----------------------------------------------------------------------------------------
 # per-segment kinematics
 
 
-def _speed_max(name: str, seg: _Segments, dist: FloatArray, speed: FloatArray, bound: float,
+def _speed_max(name: str, seg: Segments, dist: FloatArray, speed: FloatArray, bound: float,
                tol: Tolerances) -> list[Violation]:
     """``dist <= bound * dt * (1 + speed_rtol) + eps`` on timed segments."""
     bad = seg.timed & (dist > bound * seg.dt * (1.0 + tol.speed_rtol) + seg.eps)
-    return _flag(name, bad, speed, bound, seg.t0, seg.where)
+    return flag(name, bad, speed, bound, seg.t0, seg.where)
 
 
-def _attitude_mid(traj: Trajectory, seg: _Segments) -> FloatArray:
+def _attitude_mid(traj: Trajectory, seg: Segments) -> FloatArray:
     """Yaw (wrapped) and pitch at every segment's mid time, shape (n-1, 2)."""
     return traj.attitude(seg.mid)
 
 
-def _check_heading(seg: _Segments, att: FloatArray, tol: Tolerances) -> list[Violation]:
+def _check_heading(seg: Segments, att: FloatArray, tol: Tolerances) -> list[Violation]:
     """Horizontally moving segments: ``|wrap(psi(t_mid) - atan2(vy, vx))| <= heading_align``.
 
     The mid time is exact for the chord of a constant-rate turn, so it is the right
     instant to compare a straight segment with a yaw that changes along it.
     """
     course = np.arctan2(seg.vel[:, 1], seg.vel[:, 0])
-    err = np.abs(_wrap(att[:, 0] - course))
-    return _flag("heading_align", seg.moving_h & (err > tol.heading_align), err,
-                 tol.heading_align, seg.mid,
-                 lambda i: f"yaw {att[i, 0]:.9g} rad but course {course[i]:.9g} rad "
+    err = np.abs(wrap(att[:, 0] - course))
+    return flag("heading_align", seg.moving_h & (err > tol.heading_align), err,
+                tol.heading_align, seg.mid,
+                lambda i: f"yaw {att[i, 0]:.9g} rad but course {course[i]:.9g} rad "
                            f"({seg.where(i)})")
 
 
-def _path_angle(seg: _Segments) -> FloatArray:
+def _path_angle(seg: Segments) -> FloatArray:
     """Flight-path angle ``atan2(vz, v_h)`` [rad], positive descending."""
     out: FloatArray = np.arctan2(seg.vel[:, 2], seg.speed_h)
     return out
 
 
-def _check_pitch_align(seg: _Segments, att: FloatArray, tol: Tolerances) -> list[Violation]:
+def _check_pitch_align(seg: Segments, att: FloatArray, tol: Tolerances) -> list[Violation]:
     """Moving segments: ``|theta(t_mid) - atan2(vz, v_h)| <= heading_align``."""
     gamma = _path_angle(seg)
     err = np.abs(att[:, 1] - gamma)
-    return _flag("pitch_align", seg.moving & (err > tol.heading_align), err,
-                 tol.heading_align, seg.mid,
-                 lambda i: f"pitch {att[i, 1]:.9g} rad but path angle {gamma[i]:.9g} rad "
+    return flag("pitch_align", seg.moving & (err > tol.heading_align), err,
+                tol.heading_align, seg.mid,
+                lambda i: f"pitch {att[i, 1]:.9g} rad but path angle {gamma[i]:.9g} rad "
                            f"({seg.where(i)})")
 
 
-def _check_hover(vehicle: Vehicle, model: HoverParams, seg: _Segments,
+def _check_hover(vehicle: Vehicle, model: HoverParams, seg: Segments,
                  att: FloatArray | None, tol: Tolerances) -> list[Violation]:
     """Hover: ``|u_h| <= max_speed``, ``|w| <= max_heave_speed``, surge along the yaw."""
     out = _speed_max("max_speed", seg, seg.dist_h, seg.speed_h, vehicle.max_speed, tol)
@@ -631,7 +473,7 @@ def _check_hover(vehicle: Vehicle, model: HoverParams, seg: _Segments,
     return out
 
 
-def _check_torpedo(vehicle: Vehicle, model: TorpedoParams, seg: _Segments,
+def _check_torpedo(vehicle: Vehicle, model: TorpedoParams, seg: Segments,
                    att: FloatArray | None, tol: Tolerances) -> list[Violation]:
     """Torpedo: ``min_speed <= |v| <= max_speed``, ``|gamma| <= max_pitch``, attitude aligned.
 
@@ -641,16 +483,16 @@ def _check_torpedo(vehicle: Vehicle, model: TorpedoParams, seg: _Segments,
     out = _speed_max("max_speed", seg, seg.dist, seg.speed, vehicle.max_speed, tol)
     if model.min_speed > 0.0:
         slow = seg.moving & (seg.dist < model.min_speed * seg.dt * (1 - tol.speed_rtol) - seg.eps)
-        out += _flag("min_speed", slow, seg.speed, model.min_speed, seg.t0, seg.where)
+        out += flag("min_speed", slow, seg.speed, model.min_speed, seg.t0, seg.where)
     gamma = np.abs(_path_angle(seg))
-    out += _flag("max_pitch", seg.moving & (gamma > model.max_pitch + tol.angle), gamma,
-                 model.max_pitch, seg.t0, lambda i: f"path angle, {seg.where(i)}")
+    out += flag("max_pitch", seg.moving & (gamma > model.max_pitch + tol.angle), gamma,
+                model.max_pitch, seg.t0, lambda i: f"path angle, {seg.where(i)}")
     if att is not None:
         out += _check_pitch_align(seg, att, tol) + _check_heading(seg, att, tol)
     return out
 
 
-def _glider_buoyancy(model: GliderParams, seg: _Segments, tol: Tolerances
+def _glider_buoyancy(model: GliderParams, seg: Segments, tol: Tolerances
                      ) -> tuple[FloatArray, BoolArray]:
     """``|B|`` and stall flags of every segment (computed for moving segments only)."""
     buoy = np.zeros(len(seg.dt))
@@ -661,7 +503,7 @@ def _glider_buoyancy(model: GliderParams, seg: _Segments, tol: Tolerances
     return buoy, stalled
 
 
-def _check_glider(vehicle: Vehicle, model: GliderParams, seg: _Segments,
+def _check_glider(vehicle: Vehicle, model: GliderParams, seg: Segments,
                   att: FloatArray | None, tol: Tolerances) -> list[Violation]:
     """Glider: ``V <= max_speed``; moving: ``min_pitch <= |theta| <= max_pitch``, no stall,
     ``|B| <= max_buoyancy``, attitude aligned. A hold (``V = 0``) is an in-place manoeuvre.
@@ -669,22 +511,22 @@ def _check_glider(vehicle: Vehicle, model: GliderParams, seg: _Segments,
     out = _speed_max("max_speed", seg, seg.dist, seg.speed, vehicle.max_speed, tol)
     theta = np.abs(_path_angle(seg))
     where = seg.where
-    out += _flag("min_pitch", seg.moving & (theta < model.min_pitch - tol.angle), theta,
-                 model.min_pitch, seg.t0, lambda i: f"glide angle too shallow, {where(i)}")
-    out += _flag("max_pitch", seg.moving & (theta > model.max_pitch + tol.angle), theta,
-                 model.max_pitch, seg.t0, lambda i: f"glide angle too steep, {where(i)}")
+    out += flag("min_pitch", seg.moving & (theta < model.min_pitch - tol.angle), theta,
+                model.min_pitch, seg.t0, lambda i: f"glide angle too shallow, {where(i)}")
+    out += flag("max_pitch", seg.moving & (theta > model.max_pitch + tol.angle), theta,
+                model.max_pitch, seg.t0, lambda i: f"glide angle too steep, {where(i)}")
     buoy, stalled = _glider_buoyancy(model, seg, tol)
-    out += _flag("stall", stalled, seg.speed, math.nan, seg.t0,
-                 lambda i: f"no steady glide at V = {seg.speed[i]:.9g} m/s, "
+    out += flag("stall", stalled, seg.speed, math.nan, seg.t0,
+                lambda i: f"no steady glide at V = {seg.speed[i]:.9g} m/s, "
                            f"theta = {theta[i]:.9g} rad ({where(i)})")
     big = seg.moving & ~stalled & (buoy > model.max_buoyancy * (1.0 + tol.buoyancy_rtol))
-    out += _flag("max_buoyancy", big, buoy, model.max_buoyancy, seg.t0, where)
+    out += flag("max_buoyancy", big, buoy, model.max_buoyancy, seg.t0, where)
     if att is not None:
         out += _check_pitch_align(seg, att, tol) + _check_heading(seg, att, tol)
     return out
 
 
-def _check_motion(vehicle: Vehicle, seg: _Segments, att: FloatArray | None, tol: Tolerances
+def _check_motion(vehicle: Vehicle, seg: Segments, att: FloatArray | None, tol: Tolerances
                   ) -> list[Violation]:
     """Dispatch the per-segment checks on the vehicle's kind."""
     model = vehicle.model
@@ -708,8 +550,8 @@ def _check_rate(name: str, kt: FloatArray, values: FloatArray, bound: float, tol
     timed = dt > 0.0
     rate = np.divide(dv, dt, out=np.zeros_like(dv), where=timed)
     bad = timed & (dv > bound * dt * (1.0 + tol.rate_rtol) + tol.angle)
-    return _flag(name, bad, rate, bound, kt[:-1],
-                 lambda i: f"attitude knots {i}-{i + 1}, {kt[i]:.9g} s to {kt[i + 1]:.9g} s")
+    return flag(name, bad, rate, bound, kt[:-1],
+                lambda i: f"attitude knots {i}-{i + 1}, {kt[i]:.9g} s to {kt[i + 1]:.9g} s")
 
 
 def _jump_allowed(t: FloatArray, allowed: FloatArray, tol: Tolerances) -> BoolArray:
@@ -733,25 +575,27 @@ def _check_attitude(vehicle: Vehicle, traj: Trajectory, tol: Tolerances,
     kt, yaw, pitch = k[:, 0], k[:, 1], k[:, 2]
     jump = np.diff(kt) == 0.0
     out = _check_rate("max_yaw_rate", kt, yaw, vehicle.max_yaw_rate, tol)
-    dyaw = np.abs(_wrap(np.diff(yaw)))
-    out += _flag("yaw_jump", jump & (dyaw > tol.angle), dyaw, tol.angle, kt[:-1],
-                 lambda i: f"yaw jumps at attitude knots {i}-{i + 1}")
+    dyaw = np.abs(wrap(np.diff(yaw)))
+    out += flag("yaw_jump", jump & (dyaw > tol.angle), dyaw, tol.angle, kt[:-1],
+                lambda i: f"yaw jumps at attitude knots {i}-{i + 1}")
     model = vehicle.model
     if isinstance(model, TorpedoParams):
         out += _check_rate("max_pitch_rate", kt, pitch, model.max_pitch_rate, tol)
         dpitch = np.abs(np.diff(pitch))
         bad = jump & (dpitch > tol.angle) & ~_jump_allowed(kt[:-1], allowed_pitch_jumps, tol)
-        out += _flag("pitch_jump", bad, dpitch, tol.angle, kt[:-1],
-                     lambda i: f"pitch jumps at attitude knots {i}-{i + 1}")
-        out += _flag("max_pitch", np.abs(pitch) > model.max_pitch + tol.angle, np.abs(pitch),
-                     model.max_pitch, kt, lambda i: f"attitude knot {i}")
+        out += flag("pitch_jump", bad, dpitch, tol.angle, kt[:-1],
+                    lambda i: f"pitch jumps at attitude knots {i}-{i + 1}")
+        out += flag("max_pitch", np.abs(pitch) > model.max_pitch + tol.angle, np.abs(pitch),
+                    model.max_pitch, kt, lambda i: f"attitude knot {i}")
     return out
 
 
-def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: _Segments, tol: Tolerances
+def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: Segments, tol: Tolerances
                        ) -> list[Violation]:
     """Torpedo with ``min_turn_radius = R > 0``: ``|r| <= |v| / R`` everywhere, so a
     vehicle with a turn radius cannot turn on the spot (``v = 0`` forces ``r = 0``).
+    ``v`` is the speed through the water (``seg`` water-relative with a current): a
+    drifting torpedo cannot turn either.
 
     Checked on every elementary interval between consecutive distinct waypoint and knot
     times (constant ``r`` and ``v`` there): ``|r| L <= |v| L (1 + rate_rtol) / R + angle``.
@@ -770,11 +614,11 @@ def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: _Segments, t
     dkt, dyaw = np.diff(kt), np.abs(np.diff(yaw))
     # an interval strictly between breakpoints lies inside one knot interval with dt > 0
     rate = np.where(inside, dyaw[kc] / np.where(dkt[kc] > 0.0, dkt[kc], 1.0), 0.0)
-    j = _segment_of(times, mid)
+    j = segment_of(times, mid)
     limit = seg.speed[j] / model.min_turn_radius
     bad = rate * length > limit * length * (1 + tol.rate_rtol) + tol.angle
-    return _flag("min_turn_radius", bad, rate, limit, bp[:-1],
-                 lambda i: f"turn radius {seg.speed[j[i]] / max(rate[i], 1e-300):.6g} m "
+    return flag("min_turn_radius", bad, rate, limit, bp[:-1],
+                lambda i: f"turn radius {seg.speed[j[i]] / max(rate[i], 1e-300):.6g} m "
                            f"< {model.min_turn_radius:.6g} m, {bp[i]:.9g} s to {bp[i + 1]:.9g} s")
 
 
@@ -782,8 +626,10 @@ def _check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: _Segments, t
 # energy
 
 
-def _segment_power(vehicle: Vehicle, seg: _Segments, tol: Tolerances) -> FloatArray:
+def _segment_power(vehicle: Vehicle, seg: Segments, tol: Tolerances) -> FloatArray:
     """Propulsion power of every segment [W] (hotel excluded); ``nan`` for a stalled glide.
+
+    Of the velocity in ``seg``: through the water when a current is given.
 
     hover ``k_heave |w|^3 + k_surge |u_h|^3``; torpedo ``k_surge |v|^3``; glider
     ``|B| |V sin theta| = |B| |w|`` on moving segments, 0 on holds.
@@ -802,7 +648,7 @@ def _segment_power(vehicle: Vehicle, seg: _Segments, tol: Tolerances) -> FloatAr
     return out
 
 
-def _recompute_energy(vehicle: Vehicle, traj: Trajectory, seg: _Segments, tol: Tolerances
+def _recompute_energy(vehicle: Vehicle, traj: Trajectory, seg: Segments, tol: Tolerances
                       ) -> float:
     """``E = sum_i P_i dt_i + P_hotel (t_end - t_start)`` [J], exact for constant velocity."""
     power = _segment_power(vehicle, seg, tol)
@@ -868,10 +714,14 @@ def verify(
     allowed_pitch_jumps: Sequence[float] = (),
     *,
     samples_per_segment: int = 20,
+    environment: Environment | None = None,
 ) -> VerificationReport:
     """Check a trajectory densely against the vehicle's limits and the mission.
 
     Notation as in the module docstring (segment ``dt``, ``dp``, ``v``, ``eps``; *moving*).
+    With a current, ``v``, ``dp``, *moving* and every speed below are water-relative
+    (``v_w = dp/dt - c(p_mid, t_mid)``) except in ``waypoint``, ``positions``,
+    ``velocities`` and ``position_jump``, which are on the ground path.
     Violation names and the checks behind them:
 
     - ``finite``: every waypoint time and coordinate, attitude knot and the claimed
@@ -906,9 +756,25 @@ def verify(
       ``yaw_jump`` (all kinds), ``pitch_jump`` (torpedo, except at
       ``allowed_pitch_jumps``): a jump larger than ``angle``; ``min_turn_radius``
       (torpedo, R > 0): ``|r| <= |v| / R`` on moving intervals.
+    - ``max_acceleration`` / ``max_deceleration`` (hover, torpedo; when
+      ``vehicle.max_acceleration`` / ``max_deceleration`` is finite): on the surge speeds
+      ``s`` (mean speed through the water of each timed segment; torpedo ``|v_w|``,
+      hover ``|v_w,h|``) of consecutive timed segments ``j``, ``k``,
+      ``s_k - s_j <= a_max (dt_j + dt_k)/2 (1 + speed_rtol) + eps_j/dt_j + eps_k/dt_k``
+      and ``s_j - s_k <=`` the same with ``d_max``; at rest at both ends:
+      ``s_first <= a_max dt_first/2 (...)``, ``s_last <= d_max dt_last/2 (...)``. The
+      value is the implied acceleration ``|s_k - s_j| / ((dt_j + dt_k)/2)`` [m/s^2].
+    - ``seabed`` (environment with a seabed): ``z <= floor(x, y) + depth`` at every
+      clearance sample (waypoints, knot times, interior points), ``floor`` = seabed depth
+      minus ``min_altitude``; ``no_go_zone`` (per zone): exact clearance
+      ``>= -position * max(1, max |coordinate|)`` at the same samples. The worst sample
+      per segment is reported; the zone is named in the detail.
+    - ``finite`` also flags a segment whose midpoint current is not finite.
     - ``energy``: ``|E_claimed - E| <= energy_rtol * max(1, |E|)`` with ``E`` recomputed
-      as ``sum P dt + P_hotel * duration`` (hover ``k_heave|w|^3 + k_surge|u_h|^3``,
-      torpedo ``k_surge|v|^3``, glider ``|B||w|``); ``battery``:
+      as ``sum P dt + P_hotel * duration + E_yaw`` (hover ``k_heave|w|^3 +
+      k_surge|u_h|^3``, torpedo ``k_surge|v|^3``, glider ``|B||w|``, on the
+      water-relative velocity; ``E_yaw = k_yaw sum |dpsi/dt|^3 dt`` over the attitude
+      knot intervals with ``dt > 0`` inside the span, 0 when ``k_yaw = 0``); ``battery``:
       ``E <= battery_capacity + energy_rtol * max(1, battery_capacity)``.
 
     Parameters
@@ -926,6 +792,9 @@ def verify(
         time is lumped into its ``set pitch`` hold).
     samples_per_segment : int, optional
         Interior samples per segment with ``dt > 0``; default 20.
+    environment : Environment or None, optional
+        Current, seabed (with ``min_altitude``) and no-go zones the trajectory was
+        planned in; None (the default) or a calm one: still water, no seabed, no zones.
 
     Returns
     -------
@@ -936,31 +805,43 @@ def verify(
     Raises
     ------
     InvalidInput
-        For malformed arguments (a short mission, bad tolerances or jump times).
+        For malformed arguments (a short mission, bad tolerances or jump times, an
+        ``environment`` that is not an :class:`~auvopt.environment.Environment`).
     """
     jumps = _validate_args(mission, tol, allowed_pitch_jumps, samples_per_segment)
+    env = venv.active_environment(environment)
     out = _check_waypoints_finite(trajectory)
     if out:
         return _report(out, math.nan, math.nan, 0)
     knot_problems = _knots_usable(trajectory)
     out += knot_problems
     knots_ok = not knot_problems
-    seg = _segments(trajectory.times, trajectory.points, tol)
-    knot_times = np.asarray(trajectory.attitude_knots, dtype=float)[:, 0] if knots_ok else \
-        np.zeros(0)
-    samples, interior, seg_of = _sample_times(trajectory.times, knot_times, samples_per_segment)
+    times, points = trajectory.times, trajectory.points
+    seg = make_segments(times, points, tol)
+    current, current_problems = venv.chord_current(env, times, points)
+    out += current_problems
+    water = seg if current is None else make_segments(times, points, tol, current)
+    knots = np.asarray(trajectory.attitude_knots, dtype=float) if knots_ok else np.zeros((0, 3))
+    samples, interior, seg_of = _sample_times(times, knots[:, 0], samples_per_segment)
     mission_violations, boundary = _check_mission(trajectory, mission, tol)
     out += mission_violations
     out += _check_depth(vehicle, trajectory, samples, tol)
+    if env is not None:
+        out += venv.check_clearance(env, *venv.clearance_samples(
+            times, points, knots[:, 0], samples_per_segment), tol)
     out += _check_resimulation(trajectory, seg, interior, seg_of, tol)
     out += _check_position_jumps(seg)
-    att = _attitude_mid(trajectory, seg) if knots_ok else None
-    out += _check_motion(vehicle, seg, att, tol)
+    att = _attitude_mid(trajectory, water) if knots_ok else None
+    out += _check_motion(vehicle, water, att, tol)
+    out += venv.check_acceleration(vehicle, water, tol)
     if knots_ok:
         out += _check_initial_attitude(vehicle, trajectory, mission, tol)
         out += _check_attitude(vehicle, trajectory, tol, jumps)
         if isinstance(vehicle.model, TorpedoParams) and vehicle.model.min_turn_radius > 0:
-            out += _check_turn_radius(vehicle.model, trajectory, seg, tol)
-    energy = _recompute_energy(vehicle, trajectory, seg, tol)
+            out += _check_turn_radius(vehicle.model, trajectory, water, tol)
+    energy = _recompute_energy(vehicle, trajectory, water, tol)
+    if vehicle.k_yaw > 0.0:
+        energy += venv.yaw_energy(vehicle.k_yaw, knots, trajectory.start_time,
+                                  trajectory.end_time) if knots_ok else math.nan
     out += _check_energy(vehicle, trajectory, energy, tol)
     return _report(out, energy, boundary, len(samples))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 from auvopt.baseline.glider import glider_leg
 from auvopt.baseline.hover import hover_leg
@@ -92,7 +93,11 @@ def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
     :func:`~auvopt.baseline.torpedo.torpedo_leg`, :func:`~auvopt.baseline.glider.glider_leg`),
     every manoeuvre at its maximum rate; the heading carries over between legs and the
     vehicle starts pointing at its first destination, pitch 0, at rest. Energy is
-    ``sum of P(v) * duration`` over the straight segments plus ``hotel_power * duration``.
+    ``sum of P(v) * duration`` over the straight segments, plus the yaw power
+    ``k_yaw*|r|^3 * duration`` of every rotation (``r`` the rate its attitude knots show,
+    ``max_yaw_rate``), plus ``hotel_power * duration``. The vehicle's
+    ``max_acceleration`` and ``max_deceleration`` are ignored (every speed changes at
+    once): with finite ones the baseline is not a feasible fallback of the optimiser.
 
     Parameters
     ----------
@@ -105,7 +110,8 @@ def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
     Trajectory
         ``status="baseline"``; its waypoints are exactly the baseline's points, each with
         the action that starts there (``"stop"`` last). Verified by
-        :func:`auvopt.verify.verify` before it is returned.
+        :func:`auvopt.verify.verify` before it is returned (without the acceleration
+        bounds, which the rules ignore).
 
     Raises
     ------
@@ -148,7 +154,11 @@ def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
         attitude_knots=make_attitude_knots(knots), lumped_pitch_resets=tuple(resets),
         message="rule-based baseline (Franchi et al., WNS3 2018)",
     )
-    verify(vehicle, traj, wps, allowed_pitch_jumps=resets).raise_if_failed()
+    # the rules ignore acceleration bounds, so they are not checked here
+    checked = vehicle
+    if math.isfinite(vehicle.max_acceleration) or math.isfinite(vehicle.max_deceleration):
+        checked = replace(vehicle, max_acceleration=math.inf, max_deceleration=math.inf)
+    verify(checked, traj, wps, allowed_pitch_jumps=resets).raise_if_failed()
     return traj
 
 

@@ -9,6 +9,12 @@ Timing rule. Fixed durations are known up front. Flexible moves share the *time 
 ``T_left = t1 - (time when the first flexible move starts)``: a move with ``share = s``
 lasts ``s*T_left``; the move with ``share = None`` lasts until ``t1``. When the leg has no
 flexible move the vehicle holds at the end until ``t1`` (action ``"hold"``).
+
+Energy of a leg: ``P(v) * duration`` of every move (:func:`auvopt.energy.motion_power`)
+plus the yaw power ``k_yaw*|r|^3 * dt`` of every interval between the leg's attitude
+knots, ``r = dpsi/dt`` the rate the knots show (:func:`auvopt.energy.yaw_energy`): the
+schedule's own rotations, at ``max_yaw_rate`` unless rounding shortened the leg's last
+hold. Hotel power is added by the caller.
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from auvopt.energy import motion_power
+from auvopt.energy import motion_power, yaw_energy
 from auvopt.errors import InfeasibleMission
 from auvopt.vehicle import Vehicle
 
@@ -67,11 +73,13 @@ Primitive = Hold | Move
 @dataclass
 class LegResult:
     """What one leg adds: segment starts ``(t, position, action)``, attitude knots
-    ``(t, yaw, pitch)``, propulsion energy [J] and the final attitude."""
+    ``(t, yaw, pitch)``, energy [J] (propulsion plus yaw power, hotel excluded), the part
+    of it that is yaw power [J], and the final attitude."""
 
     starts: list[tuple[float, Vec3, str]] = field(default_factory=list)
     knots: list[tuple[float, float, float]] = field(default_factory=list)
     energy: float = 0.0
+    yaw_energy: float = 0.0
     yaw: float = 0.0
     pitch: float = 0.0
 
@@ -203,6 +211,8 @@ def schedule(
     if t1 - t > slack:
         out.starts.append((t, starts[-1], "hold"))
         out.knots.append((t1, out.yaw, out.pitch))
+    out.yaw_energy = yaw_energy(vehicle, [(t0, yaw, pitch), *out.knots])
+    out.energy += out.yaw_energy
     return out
 
 

@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.baseline import check_path
+from auvopt.environment import Environment
 from auvopt.errors import InfeasibleMission
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Kind, TorpedoParams, Vehicle
@@ -84,7 +85,8 @@ def _initial_times(wps: Sequence[Waypoint], fixed: Sequence[bool]) -> list[float
     return times
 
 
-def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> BaselinePlan:
+def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
+                 environment: Environment | None = None) -> BaselinePlan:
     """A feasible baseline for the mission, moving arrival times later where needed.
 
     Raises
@@ -115,28 +117,31 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool) -> 
         raise InfeasibleMission("could not time a baseline for the mission", limit="arrival_time")
     on_time = all(not f or abs(t - float(w.t)) <= 1e-9 * max(1.0, abs(t))  # type: ignore[arg-type]
                   for w, t, f in zip(wps, times, fixed))
-    unusable = "late" if not on_time else _broken_limits(vehicle, unlimited, traj)
+    unusable = "late" if not on_time else _broken_limits(vehicle, unlimited, traj, environment)
     return BaselinePlan(traj, times, fixed, _targets(wps, times, fixed), not unusable,
                         unusable)
 
 
 def _paper_vehicle(vehicle: Vehicle) -> Vehicle:
-    """The vehicle without the limits the rule-based plan ignores (battery, torpedo
-    minimum speed and turn radius)."""
-    out = replace(vehicle, battery_capacity=math.inf)
+    """The vehicle without the limits the rule-based plan ignores (battery, acceleration
+    limits, torpedo minimum speed and turn radius)."""
+    out = replace(vehicle, battery_capacity=math.inf, max_acceleration=math.inf,
+                  max_deceleration=math.inf)
     if isinstance(out.model, TorpedoParams):
         out = replace(out, model=replace(out.model, min_speed=0.0, min_turn_radius=0.0))
     return out
 
 
-def _broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory) -> str:
-    """The limits of the real vehicle that a baseline of the relaxed one breaks."""
-    if relaxed == vehicle:
+def _broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory,
+                   environment: Environment | None) -> str:
+    """The limits of the real vehicle (in the environment: the rule-based plan assumes
+    still water and no terrain) that a baseline of the relaxed one breaks."""
+    if relaxed == vehicle and (environment is None or environment.is_calm):
         return ""
     from auvopt.verify import verify
 
     report = verify(vehicle, traj, [traj.waypoints[0], traj.waypoints[-1]],
-                    allowed_pitch_jumps=traj.lumped_pitch_resets)
+                    allowed_pitch_jumps=traj.lumped_pitch_resets, environment=environment)
     return ", ".join(sorted(report.names))
 
 

@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from auvopt.nlp.extras import SURGE_INDEX, YAW_INDEX, YAW_SMOOTHING
 from auvopt.nlp.guess import BaselinePlan, Phase
+from auvopt.nlp.guess_env import clear_path, follow_path_yaw, midpoint_current
 from auvopt.nlp.problem import Objective
 from auvopt.nlp.solvers import Bounds
 from auvopt.nlp.transcription import Transcription
@@ -65,9 +67,10 @@ def _glider_controls(g: GliderParams, speed: FloatArray, theta: FloatArray) -> F
 
 
 def _controls(vehicle: Vehicle, pos: FloatArray, att: FloatArray, h: FloatArray,
-              phase_sign: FloatArray) -> FloatArray:
-    """Interval controls from the chords of the sampled guess."""
-    vel = np.diff(pos, axis=0) / h[:, None]
+              phase_sign: FloatArray, current: FloatArray) -> FloatArray:
+    """Interval controls from the chords of the sampled guess (water-relative velocity:
+    the chord's ground velocity minus the ``current`` at its midpoint)."""
+    vel = np.diff(pos, axis=0) / h[:, None] - current
     rates = np.diff(att, axis=0) / h[:, None]
     uh = np.hypot(vel[:, 0], vel[:, 1])
     if vehicle.kind is Kind.HOVER:
@@ -96,11 +99,47 @@ def _objective_weights(objective: Objective, time_price: float, e_ref: float,
     return 1.0, time_price, e_ref + time_price * t_ref
 
 
+def _guess_path(tr: Transcription, vehicle: Vehicle, plan: BaselinePlan,
+                phases: Sequence[Phase], tb: FloatArray, origin: FloatArray, L: float,
+                side: int) -> tuple[FloatArray, FloatArray]:
+    """Guess positions (relative to ``origin``) and attitude at the nodes: the baseline's,
+    moved clear of the seabed and zones (:mod:`auvopt.nlp.guess_env`)."""
+    s, m = tr.structure, tr.structure.model
+    base = plan.trajectory
+    pos = base.positions(tb)
+    att = base.attitude(tb, wrap=False)[:, : m.n_att]
+    env = s.extras.environment
+    if env is None or not s.extras.clearance:
+        return pos - origin, att
+    ends = s.phase_start_nodes
+    legs: dict[int, list[int]] = {}
+    for j, ph in enumerate(phases):
+        legs.setdefault(ph.leg, []).extend([int(ends[j]), int(ends[j + 1])])
+    leg_ends = [(min(v), max(v)) for v in legs.values()]
+    cleared = clear_path(env, pos, leg_ends, L, side)
+    moved = np.any(np.abs(cleared - pos) > 1e-12, axis=1)
+    att = att.copy()
+    att[:, 0] = follow_path_yaw(cleared, att[:, 0], moved)
+    return cleared - origin, att
+
+
+def _speed_states(u: FloatArray, h: FloatArray, kind: Kind, vehicle: Vehicle
+                  ) -> tuple[FloatArray, FloatArray]:
+    """Node surge speeds (at rest at both ends) and interval accelerations of a guess."""
+    surge = u[:, SURGE_INDEX[kind] or 0]
+    v = np.concatenate([[0.0], 0.5 * (surge[1:] + surge[:-1]), [0.0]])
+    a = np.clip(np.diff(v) / h, -vehicle.max_deceleration, vehicle.max_acceleration)
+    return v, a
+
+
 def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
                   plan: BaselinePlan, phases: Sequence[Phase], objective: Objective,
-                  time_price: float) -> Instance:
-    """Parameters, bounds and initial guess for one mission (see module docstring)."""
-    s, m = tr.structure, tr.structure.model
+                  time_price: float, side: int = 0) -> Instance:
+    """Parameters, bounds and initial guess for one mission (see module docstring).
+
+    ``side``: which way the guess passes no-go zones (0 the nearer side, 1 the far one).
+    """
+    s, m, ex = tr.structure, tr.structure.model, tr.structure.extras
     counts = s.phase_intervals
     origin = np.array([wps[0].x, wps[0].y, 0.0])
     rel = np.array([w.position for w in wps]) - origin
@@ -109,18 +148,50 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     t0 = float(tm[0])
     T = max(1.0, float(tm[-1] - t0))
     base = plan.trajectory
-    pos = base.positions(tb) - origin
-    att = base.attitude(tb, wrap=False)[:, : m.n_att]
+    pos, att = _guess_path(tr, vehicle, plan, phases, tb, origin, L, side)
     h = np.diff(tm)
     sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
-    u = _controls(vehicle, pos, att, h, sign)
+    cur = midpoint_current(ex.environment, pos + origin, tm)
+    u = _controls(vehicle, pos, att, h, sign, cur)
     e_ref = max(base.energy, 1e-9)
     w_e, w_t, scale = _objective_weights(objective, time_price, e_ref, base.duration)
-    p = np.array([*m.params(vehicle), vehicle.hotel_power, w_e, w_t, scale, L, T])
+    w_s = (YAW_SMOOTHING[objective.value] * scale / (T * vehicle.max_yaw_rate**2)
+           if ex.smooth_yaw else 0.0)
+    p = np.array([*m.params(vehicle), vehicle.hotel_power, w_e, w_t, scale, L, T,
+                  vehicle.k_yaw, origin[0], origin[1], t0, w_s])
 
     nx, N = s.nx, s.n_intervals
-    X = np.column_stack([pos / L, att, (tm - t0) / T, np.append(h, h[-1]) / T])
-    U = np.column_stack([u, np.append(np.diff(h), 0.0) / T])
+    x_extra = np.zeros((N + 1, 0))
+    u_extra = np.zeros((N, 0))
+    if ex.accel:
+        v, a = _speed_states(u, h, vehicle.kind, vehicle)
+        x_extra, u_extra = v[:, None], a[:, None]
+    if ex.smooth_yaw:
+        r = u[:, YAW_INDEX[vehicle.kind]]
+        x_extra = np.column_stack([x_extra, np.concatenate([[0.0], r])])
+    if ex.current_controls:
+        u_extra = np.column_stack([u_extra, cur])
+    X = np.column_stack([pos / L, att, (tm - t0) / T, np.append(h, h[-1]) / T, x_extra])
+    U = np.column_stack([u, np.append(np.diff(h), 0.0) / T, u_extra])
+    lbx, ubx = _variable_bounds(tr, vehicle, wps, plan, phases, rel, X, sign, L, T, t0)
+    w0 = np.zeros(tr.n_w)
+    w0[tr.node_index] = X
+    w0[tr.control_index] = U
+    w0 = np.clip(w0, lbx, ubx)
+    g_lo, g_hi = m.path_bounds(vehicle)
+    e_lo, e_hi = tr.extra_path_bounds
+    lbg = np.tile(np.concatenate([np.zeros(nx), g_lo, e_lo]), N)
+    ubg = np.tile(np.concatenate([np.zeros(nx), g_hi, e_hi]), N)
+    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm, objective, scale)
+
+
+def _variable_bounds(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
+                     plan: BaselinePlan, phases: Sequence[Phase], rel: FloatArray,
+                     X: FloatArray, sign: FloatArray, L: float, T: float, t0: float
+                     ) -> tuple[FloatArray, FloatArray]:
+    """``lbx, ubx``: depth, attitude, control and boundary conditions."""
+    s, m, ex = tr.structure, tr.structure.model, tr.structure.extras
+    counts = s.phase_intervals
     lbx, ubx = np.full(tr.n_w, -INF), np.full(tr.n_w, INF)
     ni, ci = tr.node_index, tr.control_index
     a_lo, a_hi = m.attitude_bounds(vehicle)
@@ -147,11 +218,12 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     for j in range(len(counts) - 1):
         k = int(ends[j + 1]) - 1
         lbx[ci[k, m.n_u]], ubx[ci[k, m.n_u]] = -INF, INF
-    w0 = np.zeros(tr.n_w)
-    w0[ni] = X
-    w0[ci] = U
-    w0 = np.clip(w0, lbx, ubx)
-    g_lo, g_hi = m.path_bounds(vehicle)
-    lbg = np.tile(np.concatenate([np.zeros(nx), g_lo]), N)
-    ubg = np.tile(np.concatenate([np.zeros(nx), g_hi]), N)
-    return Instance(p, Bounds(lbx, ubx, lbg, ubg), w0, origin, t0, L, T, tm, objective, scale)
+    if ex.accel:  # surge speed state: at rest at both ends, accelerations bounded
+        iv = ih + 1
+        lbx[ni[:, iv]], ubx[ni[:, iv]] = 0.0, vehicle.max_speed
+        lbx[ni[[0, -1], iv]] = ubx[ni[[0, -1], iv]] = 0.0
+        lbx[ci[:, m.n_u + 1]] = -vehicle.max_deceleration
+        ubx[ci[:, m.n_u + 1]] = vehicle.max_acceleration
+    if ex.smooth_yaw:  # the yaw rate before the start is 0
+        lbx[ni[0, ih + ex.nx]] = ubx[ni[0, ih + ex.nx]] = 0.0
+    return lbx, ubx

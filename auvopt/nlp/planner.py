@@ -17,8 +17,10 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from auvopt.environment import Environment
 from auvopt.errors import AuvoptError, InfeasibleMission, InvalidInput, SolverError
 from auvopt.mission import validate_mission
+from auvopt.nlp.extras import extras_for
 from auvopt.nlp.guess import BaselinePlan, Phase, baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.models import model_for
@@ -27,7 +29,7 @@ from auvopt.nlp.result import to_trajectory
 from auvopt.nlp.solvers import SolveResult, build_solver, solve
 from auvopt.nlp.transcription import Structure, Transcription
 from auvopt.trajectory import Status, Trajectory
-from auvopt.vehicle import Vehicle
+from auvopt.vehicle import Kind, Vehicle
 from auvopt.verify import verify
 from auvopt.waypoint import Waypoint
 
@@ -91,35 +93,101 @@ class Planner:
         return b.transcription, b.solvers[key]
 
     def prepare(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
-                objective: Objective, opts: PlanOptions) -> tuple[
+                objective: Objective, opts: PlanOptions,
+                environment: Environment | None = None) -> tuple[
                     list[Waypoint], BaselinePlan, Structure, list[Phase]]:
         """Validate, time a baseline, and derive the NLP structure for a mission."""
         wps = validate_mission(vehicle, waypoints, require_times=False)
+        env = check_environment(environment)
+        if env is not None:
+            env.check_mission(wps)
         free_last = objective is not Objective.ENERGY or wps[-1].t is None
         if objective is Objective.ENERGY and wps[-1].t is None and vehicle.hotel_power <= 0:
             raise InvalidInput(
                 "objective 'energy' with a free final time needs hotel power > 0 (else the "
                 "energy falls without bound as the arrival moves later); give the last "
                 "waypoint a time or use objective='weighted' with a time_price")
-        plan_b = baseline_for(vehicle, wps, free_last)
+        plan_b = baseline_for(vehicle, wps, free_last, env)
         phases = phases_of(vehicle, plan_b, opts.yoyos)
         counts = split_intervals(phases, opts.grid)
-        return wps, plan_b, Structure(model_for(vehicle), tuple(counts)), phases
+        extras = extras_for(vehicle, env, opts.clearance_samples)
+        return wps, plan_b, Structure(model_for(vehicle), tuple(counts), extras), phases
 
     def plan(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
-             objective: str | Objective = "energy", **options: Any) -> Trajectory:
+             objective: str | Objective = "energy", environment: Environment | None = None,
+             **options: Any) -> Trajectory:
         """See :func:`auvopt.plan`."""
         obj = parse_objective(objective)
         opts = _options(options)
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
-        wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj, opts)
+        env = check_environment(environment)
+        tries = _alternatives(vehicle, env, opts)
+        failures: list[str] = []
+        for i, (label, alt_opts, side) in enumerate(tries):
+            last = i == len(tries) - 1
+            with warnings.catch_warnings():  # a failed try with another to come is no result
+                if not last:
+                    warnings.simplefilter("ignore", PlanWarning)
+                try:
+                    wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj,
+                                                                  alt_opts, env)
+                    out = self._attempt(vehicle, wps, plan_b, structure, phases, obj,
+                                        alt_opts, side)
+                except SolverError as err:
+                    if last:
+                        raise
+                    failures.append(f"{label} failed: {err}")
+                    continue
+            if out.status is not Status.BASELINE_FALLBACK or last:
+                notes = [*failures, *([label] if i or label != FIRST else [])]
+                if env is not None and env.zones and side == 0:
+                    notes.append(NEAR_SIDE)
+                return replace(out, message="; ".join([out.message, *notes]))
+            failures.append(f"{label} failed: {out.message}")
+        raise AssertionError("unreachable: the last try returns or raises")  # pragma: no cover
+
+    def _attempt(self, vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan,
+                 structure: Structure, phases: list[Phase], obj: Objective,
+                 opts: PlanOptions, side: int) -> Trajectory:
         tr0 = self.built(structure).transcription
-        inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price)
+        inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price, side)
         equality = list(np.asarray(inst.bounds.lbg == inst.bounds.ubg))
         tr, solver = self.solver(structure, opts, False, equality)
         res = _guarded_solve(solver, opts.solver, inst)
         return finish(vehicle, wps, plan_b, tr, inst, res)
+
+
+#: the note a result planned around no-go zones carries: avoidance is non-convex
+NEAR_SIDE = ("no-go zones: a local optimum passing each zone on the side the straight "
+             "path passes it (the far side was not tried)")
+FIRST = "the baseline guess"
+
+
+def _alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions
+                  ) -> list[tuple[str, PlanOptions, int]]:
+    """The guesses to try in turn: ``(label, options, zone side)``.
+
+    After the baseline's own guess: around no-go zones the far side of each; for a glider
+    in a current, one dive and climb per leg (``yoyos=1``: holding a course against a
+    current needs a glider to keep gliding, deeper than the baseline's single dive).
+    """
+    tries = [(FIRST, opts, 0)]
+    if env is not None and env.zones:
+        tries.append(("the far-side detour around every no-go zone", opts, 1))
+    if (env is not None and env.current is not None and vehicle.kind is Kind.GLIDER
+            and opts.yoyos is None):
+        tries.append(("a dive and climb per leg (yoyos=1) in the current",
+                      replace(opts, yoyos=1), 0))
+    return tries
+
+
+def check_environment(environment: object) -> Environment | None:
+    """``environment`` if it is an :class:`~auvopt.environment.Environment` (or None)."""
+    if environment is None or isinstance(environment, Environment):
+        return environment
+    raise InvalidInput(f"environment must be an auvopt.Environment or None, got "
+                       f"{type(environment).__name__}")
 
 
 def _guarded_solve(solver: ca.Function, name: str, inst: Instance) -> SolveResult:
@@ -172,7 +240,8 @@ def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Tran
         if traj.energy > vehicle.battery_capacity:
             _over_battery(vehicle, traj.energy, inst.objective)
         mission = [w if fixed else w.at(None) for w, fixed in zip(wps, plan_b.fixed)]
-        report = verify(vehicle, traj, mission)
+        report = verify(vehicle, traj, mission, environment=tr.structure.extras.environment,
+                        samples_per_segment=tr.structure.extras.samples)
         base_e = plan_b.trajectory.energy
         if report.passed and (inst.objective is not Objective.ENERGY or not plan_b.as_given
                               or traj.energy <= base_e * (1 + ENERGY_SLACK)):
@@ -184,7 +253,7 @@ def finish(vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan, tr: Tran
             reason = f"{reason} but the result failed verification: " + "; ".join(
                 f"{v.name} {v.value:.6g} vs {v.bound:.6g} at t={v.time:.6g}"
                 for v in report.violations[:3])
-    return fallback(vehicle, wps, plan_b, reason, res)
+    return fallback(vehicle, wps, plan_b, reason, res, tr.structure.extras.environment)
 
 
 def _over_battery(vehicle: Vehicle, energy: float, objective: Objective) -> None:
@@ -199,20 +268,22 @@ def _over_battery(vehicle: Vehicle, energy: float, objective: Objective) -> None
                       baseline_breaks=("battery",))
 
 
-def _nlp_earliest(vehicle: Vehicle, wps: Sequence[Waypoint], k: int) -> float | None:
+def _nlp_earliest(vehicle: Vehicle, wps: Sequence[Waypoint], k: int,
+                  environment: Environment | None) -> float | None:
     """Earliest arrival at waypoint ``k`` by the time-optimal NLP (None if it fails)."""
     try:
         with warnings.catch_warnings():  # an inner fallback is not the caller's result
             warnings.simplefilter("ignore", PlanWarning)
             fast = default_planner().plan(vehicle, [*wps[:k], wps[k].at(None)],
-                                          objective="time")
+                                          objective="time", environment=environment)
     except AuvoptError:
         return None
     return fast.end_time if fast.status is not Status.BASELINE_FALLBACK else None
 
 
 def fallback(vehicle: Vehicle, wps: Sequence[Waypoint], plan_b: BaselinePlan, reason: str,
-             res: SolveResult | None = None) -> Trajectory:
+             res: SolveResult | None = None, environment: Environment | None = None
+             ) -> Trajectory:
     """The verified baseline as ``baseline_fallback`` when it satisfies the mission.
 
     Otherwise :class:`InfeasibleMission` where infeasibility is shown (an arrival before
@@ -223,7 +294,7 @@ def fallback(vehicle: Vehicle, wps: Sequence[Waypoint], plan_b: BaselinePlan, re
     if plan_b.unusable == "late":
         k = next(i for i, (t, g, f) in enumerate(zip(plan_b.times, plan_b.targets,
                                                        plan_b.fixed)) if f and t > g)
-        nlp_earliest = _nlp_earliest(vehicle, wps, k)
+        nlp_earliest = _nlp_earliest(vehicle, wps, k, environment)
         if nlp_earliest is None or nlp_earliest <= plan_b.targets[k] * (1 + 1e-9):
             found = ("the time-optimal trajectory failed too" if nlp_earliest is None else
                      f"the time-optimal trajectory reaches waypoint {k} at "
@@ -270,7 +341,7 @@ def default_planner() -> Planner:
 
 
 def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objective = "energy",
-         **options: Any) -> Trajectory:
+         *, environment: Environment | None = None, **options: Any) -> Trajectory:
     """Optimal trajectory through waypoints: a CasADi NLP per vehicle kind.
 
     Parameters
@@ -283,6 +354,13 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
         ``energy``: minimise ``E = integral (P + P_hotel) dt`` [J] with the given arrival
         times. ``time``: minimise the final arrival time. ``weighted``: minimise
         ``E + time_price * T``.
+    environment : Environment, optional
+        Currents, seabed and no-go zones (:mod:`auvopt.environment`). The vehicle's limits
+        and power apply to its velocity through the water ``v_w = g - c``, ``g`` the
+        ground velocity of a chord and ``c`` the current at its midpoint; the path keeps
+        ``z <= seabed(x, y) - min_altitude`` and outside every zone (margin included) at
+        every checked point. Around zones the result is a local optimum: its ``message``
+        says which side of them it passes.
     **options
         :class:`~auvopt.nlp.problem.PlanOptions` fields: ``grid`` (intervals per leg,
         default 40), ``solver`` (``"ipopt"``, ``"fatrop"``, ``"sqp-osqp"``),
@@ -303,4 +381,4 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
     InfeasibleMission
         No trajectory found and the baseline cannot satisfy the mission either.
     """
-    return default_planner().plan(vehicle, waypoints, objective, **options)
+    return default_planner().plan(vehicle, waypoints, objective, environment, **options)

@@ -65,6 +65,9 @@ class PlanOptions:
         Solver iteration limit.
     tol : float
         Solver convergence tolerance (IPOPT ``tol``).
+    clearance_samples : int
+        With a seabed or no-go zones: interior points per interval, in [1, 100], at which
+        the clearance is enforced (besides the nodes); default 20, the verifier's sampling.
     """
 
     grid: int = 40
@@ -73,6 +76,7 @@ class PlanOptions:
     yoyos: int | None = None
     max_iter: int = 500
     tol: float = 1e-8
+    clearance_samples: int = 20
 
     def __post_init__(self) -> None:
         if isinstance(self.grid, (bool, np.bool_)) or not isinstance(self.grid, numbers.Integral):
@@ -93,5 +97,9 @@ class PlanOptions:
         if (isinstance(self.max_iter, bool) or not isinstance(self.max_iter, int)
                 or self.max_iter < 1):
             raise InvalidInput(f"max_iter must be a positive integer, got {self.max_iter!r}")
+        if (isinstance(self.clearance_samples, bool) or not isinstance(self.clearance_samples, int)
+                or not 1 <= self.clearance_samples <= 100):
+            raise InvalidInput(f"clearance_samples must be an integer in [1, 100], got "
+                               f"{self.clearance_samples!r}")
         if not (isinstance(self.tol, (int, float)) and 0 < self.tol < 1):
             raise InvalidInput(f"tol must be in (0, 1), got {self.tol!r}")

@@ -6,6 +6,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.energy import motion_power
+from auvopt.nlp.guess_env import midpoint_current
 from auvopt.nlp.instance import Instance
 from auvopt.nlp.solvers import SolveResult
 from auvopt.nlp.transcription import Transcription
@@ -60,8 +61,9 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     """Unscale the solution, clip rounding-level bound violations and build the result;
     None when the node times do not increase (a phase shrunk to nothing past its bound).
 
-    Energy is recomputed from the chords, ``sum_k h_k P(v_k) + P_hotel T``, with the
-    numpy power model (:func:`auvopt.energy.motion_power`).
+    Energy is recomputed from the chords, ``sum_k h_k (P(v_k) + k_yaw |r_k|^3) + P_hotel T``
+    with the numpy power model (:func:`auvopt.energy.motion_power`) and ``v_k`` the chord's
+    velocity through the water (ground velocity minus the current at its midpoint).
     """
     s, m = tr.structure, tr.structure.model
     w = np.clip(res.w, inst.bounds.lbx, inst.bounds.ubx)
@@ -75,9 +77,11 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     if not np.all(h > 0):
         return None
     vel = np.diff(pos, axis=0) / h[:, None]
-    energy = float(np.dot(_chord_power(vehicle, vel), h))
-    energy += vehicle.hotel_power * float(times[-1] - times[0])
+    vel -= midpoint_current(s.extras.environment, pos, times)
     yaw = att[:, 0]
+    rates = np.diff(yaw) / h
+    power = _chord_power(vehicle, vel) + vehicle.k_yaw * np.abs(rates) ** 3
+    energy = float(np.dot(power, h)) + vehicle.hotel_power * float(times[-1] - times[0])
     if vehicle.kind is Kind.TORPEDO:
         knots = np.column_stack([times, yaw, att[:, 1]])
     elif vehicle.kind is Kind.GLIDER:
@@ -86,7 +90,6 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
                                  np.repeat(theta, 2)])
     else:
         knots = np.column_stack([times, yaw, np.zeros_like(times)])
-    rates = np.diff(yaw) / h
     labels = _glider_labels(vel) if vehicle.kind is Kind.GLIDER else label_intervals(vel, rates)
     grid = GridData(
         times=times,

@@ -15,11 +15,13 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from auvopt.environment import Environment
 from auvopt.errors import AuvoptError, InfeasibleMission
+from auvopt.nlp.extras import extras_for
 from auvopt.nlp.guess import baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.models import model_for
@@ -83,6 +85,10 @@ def _stretched(prev: _Previous, tr: Transcription, inst: Instance
     for j, e in enumerate(prev.structure.model.time_exponents):
         if e:
             w[tr.control_index[:, j]] *= ratio**e
+    m = prev.structure.model
+    if prev.structure.extras.accel:  # node speeds ~ 1/T, accelerations ~ 1/T^2
+        w[tr.node_index[:, 5 + m.n_att]] *= ratio
+        w[tr.control_index[:, m.n_u + 1]] *= ratio**2
     w = np.clip(w, inst.bounds.lbx, inst.bounds.ubx)
     obj_ratio = prev.inst.objective_scale / inst.objective_scale
     return w, prev.res.lam_x * obj_ratio, prev.res.lam_g * obj_ratio
@@ -90,11 +96,12 @@ def _stretched(prev: _Previous, tr: Transcription, inst: Instance
 
 def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, T: float,
            opts: PlanOptions, warm: bool, warm_solver: str, prev: _Previous | None,
-           ) -> tuple[SweepPoint, _Previous | None]:
+           environment: Environment | None = None) -> tuple[SweepPoint, _Previous | None]:
     wps = [start, stop.at(float(start.t) + T)]  # type: ignore[arg-type]
-    plan_b = baseline_for(vehicle, wps, free_last=False)
+    plan_b = baseline_for(vehicle, wps, False, environment)
     phases = phases_of(vehicle, plan_b, opts.yoyos)
-    structure = Structure(model_for(vehicle), tuple(split_intervals(phases, opts.grid)))
+    structure = Structure(model_for(vehicle), tuple(split_intervals(phases, opts.grid)),
+                          extras_for(vehicle, environment, opts.clearance_samples))
     if prev is not None and len(prev.structure.phase_intervals) == len(phases):
         structure = prev.structure  # keep one NLP along the sweep
     tr = planner.built(structure).transcription
@@ -105,8 +112,7 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
     res: SolveResult | None = None
     if warm and prev is not None and prev.structure == structure:
         w0, lam_x, lam_g = _stretched(prev, tr, inst)
-        wopts = PlanOptions(grid=opts.grid, solver=warm_solver, max_iter=opts.max_iter,
-                            tol=opts.tol, yoyos=opts.yoyos)
+        wopts = replace(opts, solver=warm_solver)
         _, wsolver = planner.solver(structure, wopts, True, equality)
         res = solve(wsolver, warm_solver, w0, inst.p, inst.bounds, lam_x, lam_g)
         iters, secs, used_warm = res.iterations, res.seconds, True
@@ -126,7 +132,8 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
 
 def sweep(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint,
           arrival_times: Sequence[float], opts: PlanOptions, *, warm: bool = True,
-          warm_solver: str = "ipopt") -> list[SweepPoint]:
+          warm_solver: str = "ipopt", environment: Environment | None = None
+          ) -> list[SweepPoint]:
     """Energy-optimal trajectories for each arrival time, in ascending order of time.
 
     Parameters
@@ -139,6 +146,8 @@ def sweep(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         point cold from its own baseline (for comparisons).
     warm_solver : {"ipopt", "sqp-osqp"}
         Back end of the warm re-solves (cold solves use ``opts.solver``).
+    environment : Environment, optional
+        Currents, seabed and zones, as in :func:`auvopt.plan`.
 
     Returns
     -------
@@ -150,7 +159,8 @@ def sweep(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     prev: _Previous | None = None
     for T in sorted(float(t) for t in arrival_times):
         try:
-            point, prev = _point(planner, vehicle, start, stop, T, opts, warm, warm_solver, prev)
+            point, prev = _point(planner, vehicle, start, stop, T, opts, warm, warm_solver, prev,
+                                 environment)
         except InfeasibleMission as err:
             point = SweepPoint(T, INFEASIBLE, math.nan, math.nan, None, 0, 0.0, False, str(err))
         except AuvoptError as err:  # any other library error: reported per point

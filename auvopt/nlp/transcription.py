@@ -7,27 +7,44 @@ variable, so arrival times may be fixed or free). The NLP's variables are ordere
 ``[x_{k+1} - F(x_k, u_k); path(u_k)]``, the layout structure-exploiting solvers
 (fatrop) need.
 
-Node state (scaled): ``[x/L, y/L, z/L, attitude..., t/T, h/T]``; interval control:
-``[model controls..., dh/T]``. ``t`` is the elapsed time and ``h`` the length of the
-interval that starts at the node; ``h' = h + dh`` where ``dh`` is bounded to 0 except on
-the last interval of a phase, so ``h`` is constant within a phase and every constraint is
-stage-local. ``L`` and ``T`` are parameters (length and time scales).
+Node state (scaled): ``[x/L, y/L, z/L, attitude..., t/T, h/T, extra states...]``; interval
+control: ``[model controls..., dh/T, extra controls...]`` (the extras of
+:mod:`auvopt.nlp.extras`: surge speed and acceleration, the midpoint current).
+``t`` is the elapsed time and ``h`` the length of the interval that starts at the node;
+``h' = h + dh`` where ``dh`` is bounded to 0 except on the last interval of a phase, so
+``h`` is constant within a phase and every constraint is stage-local. ``L`` and ``T`` are
+parameters (length and time scales).
 
-Objective: ``(w_E * sum_k h_k (P(u_k) + P_hotel) + w_T * t_N) / J_scale``.
+Objective: ``(w_E * sum_k h_k (P(u_k) + P_hotel) + w_T * t_N + w_S * S) / J_scale`` with the
+yaw smoothing ``S = sum_k h_k (r_k - r_{k-1})^2`` (``w_S > 0`` only in a current, see
+:mod:`auvopt.nlp.extras`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
+from auvopt.environment import CurrentField, DepthProfileCurrent, GriddedCurrent
+from auvopt.nlp.extras import (
+    EXTRA_PARAMS,
+    YAW_INDEX,
+    Extras,
+    current_at,
+    extra_path,
+    yaw_power,
+)
 from auvopt.nlp.models import KindModel
 
 __all__ = ["COMMON_PARAMS", "Structure", "Transcription"]
+
+#: current fields interpolated by a B-spline (see :attr:`Transcription.derivatives`)
+INTERPOLATED = (GriddedCurrent, DepthProfileCurrent)
 
 #: parameters appended after the model's own
 COMMON_PARAMS = ("hotel_power", "w_energy", "w_time", "objective_scale", "length_scale",
@@ -43,10 +60,13 @@ class Structure:
     model : KindModel
     phase_intervals : tuple of int
         Intervals per phase, each >= 1.
+    extras : Extras
+        Currents, acceleration limits, yaw power, seabed and zones (default: none).
     """
 
     model: KindModel
     phase_intervals: tuple[int, ...]
+    extras: Extras = field(default_factory=Extras)
 
     @property
     def n_intervals(self) -> int:
@@ -55,13 +75,13 @@ class Structure:
 
     @property
     def nx(self) -> int:
-        """Node state size: 3 positions, attitude, time, interval length."""
-        return 3 + self.model.n_att + 2
+        """Node state size: 3 positions, attitude, time, interval length, extras."""
+        return 3 + self.model.n_att + 2 + self.extras.nx
 
     @property
     def nu(self) -> int:
-        """Interval control size: the model's controls and ``dh``."""
-        return self.model.n_u + 1
+        """Interval control size: the model's controls, ``dh`` and the extras."""
+        return self.model.n_u + 1 + self.extras.nu
 
     @property
     def phase_of_interval(self) -> NDArray[np.int64]:
@@ -80,7 +100,7 @@ class Transcription:
     def __init__(self, structure: Structure) -> None:
         self.structure = structure
         s = structure
-        self.n_params = len(s.model.param_names) + len(COMMON_PARAMS)
+        self.n_params = len(s.model.param_names) + len(COMMON_PARAMS) + len(EXTRA_PARAMS)
         self.stage = s.nx + s.nu
         self.n_w = s.n_intervals * self.stage + s.nx
 
@@ -108,26 +128,126 @@ class Transcription:
         return np.array([np.arange(self.u_slice(k).start, self.u_slice(k).stop)
                          for k in range(s.n_intervals)], dtype=np.int64)
 
-    def step_function(self) -> ca.Function:
-        """``F(x, u, p) -> (x_next, stage_energy [J])`` for one interval."""
-        m, s = self.structure.model, self.structure
-        x, u, p = ca.SX.sym("x", s.nx), ca.SX.sym("u", s.nu), ca.SX.sym("p", self.n_params)
+    def _kinematics(self, x: ca.SX, u: ca.SX, p: ca.SX) -> dict[str, ca.SX]:
+        """Interval quantities in SI units: length ``h``, mid-interval attitude, ground
+        velocity, the node's absolute position and time, and the control/state parts."""
+        m, ex = self.structure.model, self.structure.extras
         nm = len(m.param_names)
-        prm, hotel, L, T = p[:nm], p[nm], p[nm + 4], p[nm + 5]
+        nc = nm + len(COMMON_PARAMS)
+        prm, L, T = p[:nm], p[nm + 4], p[nm + 5]
         na = m.n_att
-        att, h = x[3:3 + na], x[3 + na + 1] * T
-        uc = u[:m.n_u]
+        h = x[3 + na + 1] * T
+        uc, ux = u[:m.n_u], u[m.n_u + 1:]
         rates = m.rates(uc, prm)
-        att_mid = att + 0.5 * h * rates
-        vel = m.velocity(att_mid, uc, prm)
+        att_mid = x[3:3 + na] + 0.5 * h * rates
+        ground = m.velocity(att_mid, uc, prm) + current_at(ex, ux[int(ex.accel):])
+        origin = ca.vertcat(p[nc + 1], p[nc + 2], 0.0)
+        return {"h": h, "rates": rates, "att_mid": att_mid, "ground": ground, "uc": uc,
+                "ux": ux, "xs": x[3 + na + 2:], "p_abs": origin + L * x[:3],
+                "t_abs": p[nc + 3] + T * x[3 + na]}
+
+    def _midpoint(self, kin: dict[str, ca.SX]) -> ca.SX:
+        """``(m, t_mid)``: the chord's midpoint [m] and mid time [s], shape (4, 1)."""
+        return ca.vertcat(kin["p_abs"] + 0.5 * kin["h"] * kin["ground"],
+                          kin["t_abs"] + 0.5 * kin["h"])
+
+    @property
+    def _current(self) -> CurrentField:
+        """The mission's current field (only called where there is one)."""
+        env = self.structure.extras.environment
+        if env is None or env.current is None:
+            raise ValueError("this transcription has no current field")
+        return env.current
+
+    @property
+    def _nz(self) -> int:
+        """Arguments of the current: ``z = (m, t)``, or ``m`` for a steady field."""
+        return 4 if self._current.time_dependent else 3
+
+    def _taylor(self) -> tuple[ca.Function, ca.Function]:
+        """``z -> (z, c, vec J)`` (length :meth:`taylor_size`) and ``(z, lam) -> vec H`` with
+        ``H = d^2 (lam^T c) / dz^2``: the current's Taylor data at ``z`` (:attr:`_nz`)."""
+        cur, nz = self._current, self._nz
+        zs, lam = ca.SX.sym("z", nz), ca.SX.sym("lam", 3)
+        c = cur.symbolic(zs[:3], zs[3] if nz == 4 else ca.SX(0.0))
+        first = ca.Function("current_taylor", [zs],
+                            [ca.vertcat(zs, c, ca.vec(ca.jacobian(c, zs)))])
+        second = ca.Function("current_hessian", [zs, lam],
+                             [ca.vec(ca.hessian(ca.dot(lam, c), zs)[0])])
+        return first, second
+
+    def taylor_size(self) -> int:
+        """Taylor data per interval: ``z0`` (nz), ``c`` (3), ``J`` (3 x nz)."""
+        return 4 * self._nz + 3
+
+    def _field(self, coeffs: ca.SX | None) -> Callable[[ca.SX, ca.SX], ca.SX]:
+        """The current at a point: exact, or its first-order expansion from Taylor data
+        ``coeffs = (z0, c0, vec J0)`` (see :meth:`_taylor`): ``c0 + J0 (z - z0)``."""
+        env = self.structure.extras.environment
+        if env is None or env.current is None:
+            return lambda q, t: ca.SX.zeros(3)
+        if coeffs is None:
+            return env.current.symbolic
+        nz = self._nz
+        z0, c0 = coeffs[:nz], coeffs[nz:nz + 3]
+        j0 = ca.reshape(coeffs[nz + 3:4 * nz + 3], 3, nz)
+        return lambda q, t: c0 + ca.mtimes(j0, ca.vertcat(q, t)[:nz] - z0)
+
+    def _current_rows(self, k: int) -> slice:
+        """Rows of interval ``k``'s three current equalities in ``g``."""
+        m, ex = self.structure.model, self.structure.extras
+        n_model = int(m.path(ca.SX.sym("u", m.n_u), ca.SX.sym("p", len(m.param_names))).numel())
+        start = k * (self.structure.nx + self.n_path) + self.structure.nx + n_model
+        start += int(ex.accel)
+        return slice(start, start + 3)
+
+    def step_function(self, linearised: bool = False) -> ca.Function:
+        """``F(x, u, p) -> (x_next, stage_energy [J], path, smoothing)`` for one interval
+        (the smoothing ``h (r_k - r_{k-1})^2`` of :mod:`auvopt.nlp.extras`, or 0).
+
+        ``linearised``: ``F(x, u, p, coeffs)`` with the current from its Taylor
+        coefficients (exact where they were taken at this interval's midpoint; the
+        derivatives of :attr:`derivatives` come from it).
+        """
+        m, s, ex = self.structure.model, self.structure, self.structure.extras
+        x, u, p = ca.SX.sym("x", s.nx), ca.SX.sym("u", s.nu), ca.SX.sym("p", self.n_params)
+        coeffs = ca.SX.sym("coeffs", self.taylor_size() if linearised else 0)
+        nm = len(m.param_names)
+        prm, hotel, L = p[:nm], p[nm], p[nm + 4]
+        k_yaw = p[nm + len(COMMON_PARAMS)]
+        kin = self._kinematics(x, u, p)
+        h, uc, ux, xs, ground = kin["h"], kin["uc"], kin["ux"], kin["xs"], kin["ground"]
+        na = m.n_att
+        next_extra = [xs[0] + h * ux[0]] if ex.accel else []
+        r = uc[YAW_INDEX[m.kind]]
+        if ex.smooth_yaw:
+            next_extra.append(r)  # the previous interval's yaw rate
         x_next = ca.vertcat(
-            x[:3] + h / L * vel,
-            att + h * rates,
+            x[:3] + h / L * ground,
+            x[3:3 + na] + h * kin["rates"],
             x[3 + na] + x[3 + na + 1],
             x[3 + na + 1] + u[m.n_u],
+            *next_extra,
         )
-        energy = h * (m.power(att_mid, uc, prm) + hotel)
-        return ca.Function("step", [x, u, p], [x_next, energy])
+        power = m.power(kin["att_mid"], uc, prm) + yaw_power(ex, uc, k_yaw, m.kind)
+        energy = h * (power + hotel)
+        field = self._field(coeffs if linearised else None)
+        g_extra, _, _ = extra_path(ex, m.kind, uc, ux, xs, h, kin["p_abs"], kin["t_abs"],
+                                   ground, field)
+        path = ca.vertcat(m.path(uc, prm), *g_extra)
+        smooth = h * (r - xs[ex.nx - 1]) ** 2 if ex.smooth_yaw else ca.SX(0.0)
+        inputs = [x, u, p, coeffs] if linearised else [x, u, p]
+        return ca.Function("step", inputs, [x_next, energy, path, smooth])
+
+    @cached_property
+    def extra_path_bounds(self) -> tuple[list[float], list[float]]:
+        """Bounds of the extras' path constraints (after the model's own)."""
+        m, ex = self.structure.model, self.structure.extras
+        sym = ca.SX.sym
+        _, lo, hi = extra_path(ex, m.kind, sym("u", m.n_u), sym("ux", max(ex.nu, 1)),
+                               sym("xs", max(ex.nx, 1)), sym("h"), sym("p", 3), sym("t"),
+                               sym("g", 3), lambda q, t: ca.SX.zeros(3))
+        return lo, hi
 
     @cached_property
     def nlp(self) -> dict[str, ca.SX]:
@@ -139,21 +259,77 @@ class Transcription:
         w_e, w_t, scale, T = p[nm + 1], p[nm + 2], p[nm + 3], p[nm + 5]
         step = self.step_function()
         g: list[ca.SX] = []
-        energy = ca.SX(0)
+        energy, smooth = ca.SX(0), ca.SX(0)
         for k in range(s.n_intervals):
             xk, uk = w[self.x_slice(k)], w[self.u_slice(k)]
-            x_next, e_k = step(xk, uk, p)
-            g += [w[self.x_slice(k + 1)] - x_next, m.path(uk[:m.n_u], p[:nm])]
+            x_next, e_k, path_k, s_k = step(xk, uk, p)
+            g += [w[self.x_slice(k + 1)] - x_next, path_k]
             energy += e_k
+            smooth += s_k
         t_final = w[self.x_slice(s.n_intervals)][3 + m.n_att] * T
-        f = (w_e * energy + w_t * t_final) / scale
+        w_s = p[nm + len(COMMON_PARAMS) + EXTRA_PARAMS.index("yaw_smoothing")]
+        f = (w_e * energy + w_t * t_final + w_s * smooth) / scale
         return {"x": w, "p": p, "f": f, "g": ca.vertcat(*g)}
+
+    @cached_property
+    def derivatives(self) -> dict[str, ca.Function]:
+        """``nlpsol`` options ``jac_g`` and ``hess_lag`` for a current sampled on a grid.
+
+        A B-spline call inside CasADi's own Hessian is differentiated once per Hessian
+        direction (tens of times per interval). Here the constraints are differentiated
+        through the field's first-order expansion ``c0 + J0 (z - z0)`` about the midpoint
+        ``z0 = z(w)`` (see :meth:`_field`), and the Lagrangian gets
+        ``(z - z0)^T H (z - z0) / 2`` with ``H`` the Hessian of ``-lam_k^T c`` at ``z0``
+        (``lam_k`` the multipliers of interval ``k``'s equalities ``c_k - c(z) = 0``). At ``z0 = z``
+        both are exact; the spline is evaluated once per interval for its value and
+        gradient and once for the weighted Hessian. Empty for every other NLP.
+        """
+        env = self.structure.extras.environment
+        if env is None or not isinstance(env.current, INTERPOLATED):
+            return {}
+        w, p, g, f = self.nlp["x"], self.nlp["p"], self.nlp["g"], self.nlp["f"]
+        n, nz, nt = self.structure.n_intervals, self._nz, self.taylor_size()
+        (first, second), step = self._taylor(), self.step_function(linearised=True)
+        coeffs = ca.SX.sym("coeffs", nt * n)
+        lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
+        z = [self._midpoint(self._kinematics(w[self.x_slice(k)], w[self.u_slice(k)], p))[:nz]
+             for k in range(n)]
+        of_w = ca.Function("current_coeffs", [w, p], [ca.vertcat(*[first(zk) for zk in z])])
+        curv = ca.Function("current_curvature", [w, p, lam_g], [ca.vertcat(
+            *[second(zk, -lam_g[self._current_rows(k)]) for k, zk in enumerate(z)])])
+        g_lin: list[ca.SX] = []
+        hq = ca.SX.sym("curvature", nz * nz * n)
+        quad = ca.SX(0)
+        for k in range(n):
+            ck = coeffs[nt * k:nt * (k + 1)]
+            x_next, _, path_k, _ = step(w[self.x_slice(k)], w[self.u_slice(k)], p, ck)
+            g_lin += [w[self.x_slice(k + 1)] - x_next, path_k]
+            dz = z[k] - ck[:nz]
+            hk = ca.reshape(hq[nz * nz * k:nz * nz * (k + 1)], nz, nz)
+            quad += 0.5 * ca.bilin(hk, dz, dz)
+        g_l = ca.vertcat(*g_lin)
+        jac = ca.Function("jac_spline_free", [w, p, coeffs], [ca.jacobian(g_l, w)])
+        gamma = lam_f * f + ca.dot(lam_g, g_l) + quad
+        hess = ca.Function("hess_spline_free", [w, p, lam_f, lam_g, coeffs, hq],
+                           [ca.triu(ca.hessian(gamma, w)[0])])
+        g_fun = ca.Function("g", [w, p], [g])
+        # MX wrappers: the spline data are computed once per call (one value-and-gradient
+        # and one weighted-Hessian call per interval), then the spline-free graphs run
+        wm, pm = ca.MX.sym("x", self.n_w), ca.MX.sym("p", self.n_params)
+        lfm, lgm = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+        cm = of_w(wm, pm)
+        return {
+            "jac_g": ca.Function("nlp_jac_g", [wm, pm], [g_fun(wm, pm), jac(wm, pm, cm)],
+                                 ["x", "p"], ["g", "jac_g_x"]),
+            "hess_lag": ca.Function("nlp_hess_l", [wm, pm, lfm, lgm],
+                                    [hess(wm, pm, lfm, lgm, cm, curv(wm, pm, lgm))],
+                                    ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
+        }
 
     @cached_property
     def n_path(self) -> int:
         """Path constraints per interval."""
-        m = self.structure.model
-        return int(m.path(ca.SX.sym("u", m.n_u), ca.SX.sym("p", len(m.param_names))).numel())
+        return int(self.step_function().size1_out(2))
 
     @cached_property
     def energy_function(self) -> ca.Function:

@@ -50,9 +50,11 @@ def mission_for_check(waypoints: Sequence[Waypoint], objective: str) -> list[Way
     return wps
 
 
-def check_report(veh: Vehicle, traj: Trajectory, mission: Sequence[Waypoint]) -> None:
+def check_report(veh: Vehicle, traj: Trajectory, mission: Sequence[Waypoint],
+                 environment: Any = None) -> None:
     """Assert that ``traj`` passes the independent check, listing every violation."""
-    report = verify(veh, traj, mission, allowed_pitch_jumps=traj.lumped_pitch_resets)
+    report = verify(veh, traj, mission, allowed_pitch_jumps=traj.lumped_pitch_resets,
+                    environment=environment)
     assert report.passed, "verification failed:\n" + "\n".join(
         str(v) for v in report.violations) + "\n" + traj.format_table()
     assert traj.actions[-1] == "stop"
@@ -71,7 +73,8 @@ def run_plan(veh: Vehicle, waypoints: Sequence[Waypoint], objective: str = "ener
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         traj = auvopt.plan(veh, list(waypoints), objective, **options)
-    check_report(veh, traj, mission_for_check(waypoints, objective))
+    check_report(veh, traj, mission_for_check(waypoints, objective),
+                 options.get("environment"))
     plan_warnings = [w for w in caught if issubclass(w.category, auvopt.PlanWarning)]
     if str(traj.status) == "baseline_fallback":
         assert plan_warnings, "a fallback must come with a PlanWarning"

@@ -308,6 +308,14 @@ def _vehicle_rows() -> list[Row]:
             ("min_pitch", "1.2", "max_pitch")),
         Row("vehicle-option-pitch-beyond-vertical", lambda: REMUS.with_options(max_pitch=2.0),
             InvalidInput, ("max_pitch=2", "pi/2")),
+        Row("vehicle-option-acceleration-zero",
+            lambda: REMUS.with_options(max_acceleration=0.0), InvalidInput,
+            ("max_acceleration=0", "> 0")),
+        Row("vehicle-option-k-yaw-negative", lambda: REMUS.with_options(k_yaw=-1.0),
+            InvalidInput, ("k_yaw", ">= 0", "-1.0")),
+        Row("vehicle-option-glider-acceleration",
+            lambda: SEAGLIDER.with_options(max_acceleration=0.1), InvalidInput,
+            ("max_acceleration=0.1", "glider", "buoyancy")),
     ]
 
 
@@ -432,6 +440,7 @@ class FileRow:
 
 
 MAX_SPEED = r"^max_speed_m_s = .*$"
+DYNAMICS = r"^# \[dynamics\].*$"  # the bundled files' commented-out example table
 VEHICLE_FILE_ROWS: list[FileRow] = [
     FileRow("file-empty", "", "kind", ("required key is missing",)),
     FileRow("file-not-toml", "name = \n[[", None, ("not valid TOML",)),
@@ -511,6 +520,18 @@ VEHICLE_FILE_ROWS: list[FileRow] = [
     FileRow("file-min-pitch-above-max",
             _edit("seaglider", r"^min_pitch_rad = .*$", "min_pitch_rad = 1.1"),
             "limits.min_pitch_rad", ("1.1 exceeds", "limits.max_pitch_rad = 1.045")),
+    FileRow("file-dynamics-unknown-key",
+            _edit("remus", DYNAMICS, "[dynamics]\nmax_jerk = 1.0"), "dynamics.max_jerk",
+            ("unknown key", "max_acceleration", "k_yaw")),
+    FileRow("file-acceleration-zero",
+            _edit("typhoon", DYNAMICS, "[dynamics]\nmax_acceleration = 0"),
+            "dynamics.max_acceleration", ("must be > 0", "got 0.0")),
+    FileRow("file-k-yaw-negative", _edit("remus", DYNAMICS, "[dynamics]\nk_yaw = -1"),
+            "dynamics.k_yaw", ("must be >= 0", "got -1.0")),
+    FileRow("file-glider-acceleration",
+            _edit("seaglider", DYNAMICS, "[dynamics]\nmax_acceleration = 0.2"),
+            "dynamics.max_acceleration", ("0.2 m/s^2", "not supported for a glider",
+                                          "buoyancy")),
 ]
 
 

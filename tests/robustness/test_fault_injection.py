@@ -32,6 +32,7 @@ import auvopt.nlp.sweep as nlp_sweep
 from auvopt import PlanWarning, Waypoint
 from auvopt.execution import Engine, run_tasks
 from auvopt.fronts import SweepTask, chunks
+from auvopt.nlp.extras import EXTRA_PARAMS
 from auvopt.nlp.problem import PlanOptions
 from auvopt.nlp.solvers import SolveResult
 from auvopt.nlp.sweep import SweepPoint
@@ -404,7 +405,8 @@ def test_sweep_point_whose_solver_fails_falls_back_alone(monkeypatch, vehicle):
     def flaky(solver: Any, name: str, w0: np.ndarray, p: np.ndarray, b: Any,
               *args: Any) -> SolveResult:
         res = real(solver, name, w0, p, b, *args)
-        if math.isclose(p[-1], 150.0):  # time_scale of the 150 s point: every try fails
+        time_scale = p[len(p) - len(EXTRA_PARAMS) - 1]
+        if math.isclose(time_scale, 150.0):  # the 150 s point: every try fails
             return dataclasses.replace(res, success=False, return_status="Injected_Failure")
         return res
 

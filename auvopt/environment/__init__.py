@@ -1,0 +1,42 @@
+"""The mission environment (issue 7): ocean currents, bathymetry and no-go zones.
+
+Coordinates: ``x, y`` horizontal [m], ``z`` depth [m] positive down (``z = 0`` is the
+surface), ``t`` mission time [s]. Every field evaluates in numpy (for checking) and as a
+CasADi expression (for the NLP) with the same formula; gridded fields use one CasADi
+B-spline interpolant for both. All objects are immutable, compared and hashed by
+content (:attr:`key`) and picklable.
+"""
+
+from auvopt.environment.currents import (
+    CurrentField,
+    DepthProfileCurrent,
+    DoubleGyre,
+    GriddedCurrent,
+    RankineVortex,
+    ShearCurrent,
+    UniformCurrent,
+)
+from auvopt.environment.environment import Environment
+from auvopt.environment.netcdf import load_current, load_seabed
+from auvopt.environment.seabed import FlatSeabed, GriddedSeabed, Seabed, Seamount
+from auvopt.environment.zones import Cylinder, Sphere, Zone
+
+__all__ = [
+    "CurrentField",
+    "Cylinder",
+    "DepthProfileCurrent",
+    "DoubleGyre",
+    "Environment",
+    "FlatSeabed",
+    "GriddedCurrent",
+    "GriddedSeabed",
+    "RankineVortex",
+    "Seabed",
+    "Seamount",
+    "ShearCurrent",
+    "Sphere",
+    "UniformCurrent",
+    "Zone",
+    "load_current",
+    "load_seabed",
+]

@@ -1,0 +1,129 @@
+"""The mission environment: current, seabed with a minimum altitude, and no-go zones."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from auvopt.environment._base import Keyed
+from auvopt.environment._checks import FloatArray, as_points, nonnegative
+from auvopt.environment.currents import CurrentField
+from auvopt.environment.seabed import Seabed
+from auvopt.environment.zones import Cylinder, Sphere, Zone
+from auvopt.errors import InfeasibleMission, InvalidInput
+from auvopt.waypoint import Waypoint
+
+__all__ = ["Environment"]
+
+
+def _zones(value: object) -> tuple[Cylinder | Sphere, ...]:
+    """``value`` as a tuple of zones (any sequence of :class:`Cylinder` / :class:`Sphere`)."""
+    if isinstance(value, Zone) or not isinstance(value, Sequence) or isinstance(value, str):
+        raise InvalidInput(f"Environment.zones must be a sequence of Cylinder/Sphere, "
+                           f"got {value!r}")
+    for i, zone in enumerate(value):
+        if not isinstance(zone, (Cylinder, Sphere)):
+            raise InvalidInput(f"Environment.zones[{i}] must be a Cylinder or Sphere, "
+                               f"got {zone!r}")
+    return tuple(value)
+
+
+@dataclass(frozen=True, eq=False)
+class Environment(Keyed):
+    """Where the mission is flown.
+
+    The vehicle must keep ``z <= floor(x, y) = h(x, y) - min_altitude`` (``h`` the seabed
+    depth, ``z`` depth positive down) and every zone's clearance ``>= 0``; the current
+    ``c(p, t)`` moves the water (ground velocity = water-relative velocity + ``c``).
+
+    Parameters
+    ----------
+    current : CurrentField or None
+        Water velocity field; None: still water.
+    seabed : Seabed or None
+        Seabed depth; None: unbounded depth (only the vehicle's ``max_depth`` applies).
+    min_altitude : float
+        Minimum height above the seabed ``>= 0`` [m]; 0 by default.
+    zones : sequence of Cylinder or Sphere
+        No-go zones (stored as a tuple); none by default.
+    """
+
+    current: CurrentField | None = None
+    seabed: Seabed | None = None
+    min_altitude: float = 0.0
+    zones: tuple[Cylinder | Sphere, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.current is not None and not isinstance(self.current, CurrentField):
+            raise InvalidInput(f"Environment.current must be a CurrentField or None, "
+                               f"got {self.current!r}")
+        if self.seabed is not None and not isinstance(self.seabed, Seabed):
+            raise InvalidInput(f"Environment.seabed must be a Seabed or None, "
+                               f"got {self.seabed!r}")
+        object.__setattr__(self, "min_altitude",
+                           nonnegative("Environment.min_altitude", self.min_altitude))
+        object.__setattr__(self, "zones", _zones(self.zones))
+
+    @property
+    def key(self) -> tuple[Any, ...]:
+        """Content key: the keys of the current, seabed and zones plus ``min_altitude``."""
+        return ("Environment",
+                None if self.current is None else self.current.key,
+                None if self.seabed is None else self.seabed.key,
+                self.min_altitude,
+                tuple(z.key for z in self.zones))
+
+    @property
+    def is_calm(self) -> bool:
+        """True when nothing is set: no current, no seabed, no zones."""
+        return self.current is None and self.seabed is None and not self.zones
+
+    def floor(self, xy: ArrayLike) -> FloatArray:
+        """Deepest allowed depth ``h(x, y) - min_altitude`` [m] at ``xy`` of shape ``(n, 2)``.
+
+        ``inf`` everywhere when there is no seabed.
+        """
+        q = as_points(xy, 2, "xy")
+        if self.seabed is None:
+            return np.full(q.shape[0], math.inf)
+        out: FloatArray = self.seabed.depth(q) - self.min_altitude
+        return out
+
+    def check_mission(self, waypoints: Sequence[Waypoint]) -> None:
+        """Raise :class:`~auvopt.errors.InfeasibleMission` if a waypoint is not allowed.
+
+        A waypoint ``i`` below the floor raises ``limit="seabed"`` (``value`` its depth,
+        ``bound`` the floor); one inside a zone (clearance ``< 0``) raises
+        ``limit="no_go_zone"`` (``value`` the clearance, ``bound`` 0). ``leg`` is the leg
+        arriving at the waypoint (``i - 1``; 0 for the first waypoint). Waypoints are
+        checked in order, the seabed before the zones.
+        """
+        if not waypoints:
+            return
+        pos = np.array([w.position for w in waypoints], dtype=np.float64)
+        floor = self.floor(pos[:, :2])
+        for i, z in enumerate(pos[:, 2]):
+            if z > floor[i]:
+                raise self._seabed_error(i, float(z), float(floor[i]))
+            for zone in self.zones:
+                c = float(zone.clearance(pos[i:i + 1])[0])
+                if c < 0.0:
+                    raise _zone_error(i, zone, c)
+
+    def _seabed_error(self, i: int, z: float, floor: float) -> InfeasibleMission:
+        return InfeasibleMission(
+            f"waypoint {i} at depth z={z:g} m is below the floor {floor:g} m "
+            f"(seabed depth minus min_altitude={self.min_altitude:g} m)",
+            limit="seabed", value=z, bound=floor, leg=max(i - 1, 0))
+
+
+def _zone_error(i: int, zone: Zone, clearance: float) -> InfeasibleMission:
+    return InfeasibleMission(
+        f"waypoint {i} is inside no-go zone {zone.label!r}: clearance {clearance:g} m < 0 "
+        f"(radius {zone.radius:g} m + margin {zone.margin:g} m)",
+        limit="no_go_zone", value=clearance, bound=0.0, leg=max(i - 1, 0))

@@ -1,0 +1,180 @@
+"""What a mission adds to a kind's model: currents, acceleration limits, yaw power,
+the seabed and no-go zones (issue 7). Each is off unless the vehicle or the
+:class:`~auvopt.environment.Environment` asks for it, so the paper's NLPs are unchanged.
+
+On the interval from node ``k`` (position ``p``, time ``t``, length ``h``) the vehicle's
+velocity **through the water** is the kind's ``v_w(att_mid, u)``; over the ground it is
+``g = v_w + c`` with ``c`` the current at the chord's midpoint. For a uniform current
+``c`` is a constant. Otherwise ``c`` is three extra controls tied to the field by the
+stage-local equality ::
+
+    c = current(p + (h/2) g, t + h/2)
+
+which is the field at the exact midpoint of the chord ``p -> p + h g`` (no estimate), and
+keeps the dynamics explicit ``x_{k+1} = F(x_k, u_k)`` as structure-exploiting solvers need.
+
+Acceleration limits make the surge speed a state ``v_k`` with control ``a_k`` in
+``[-max_deceleration, max_acceleration]``: ``v_{k+1} = v_k + h a_k``, and the interval's
+(mean) surge speed equals ``v_k + h a_k / 2``. The mission starts and ends at rest.
+
+Seabed and zones are enforced at the chord's points ``p + f h g`` for ``f = j/(n+1)``,
+``j = 0..n`` (``n`` = ``clearance_samples``; ``j = 0`` is the node): ``z <= floor(x, y)``
+and every zone's smooth clearance ``>= 0`` (which implies the exact clearance ``>= 0``).
+The verifier samples the same fractions, so what is enforced is what is checked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import casadi as ca
+
+from auvopt.environment import Environment
+from auvopt.vehicle import Kind, Vehicle
+
+__all__ = ["EXTRA_PARAMS", "Extras", "extras_for"]
+
+#: parameters appended after the common ones: yaw power constant, the mission's origin
+#: (positions in the NLP are relative to it) and its start time
+EXTRA_PARAMS = ("k_yaw", "origin_x", "origin_y", "start_time", "yaw_smoothing")
+
+#: in a current, ``w_S = YAW_SMOOTHING * E_ref / (T r_max^2)`` weighs
+#: ``sum_k h (r_k - r_{k-1})^2``: it removes a zigzag of the node yaws that the chord
+#: model (straight chords along the mid-interval yaw) would otherwise fly at no cost.
+#: Measured on a 200 m Remus transit in a 0.3 m/s cross current: the zigzag is gone after
+#: 3 intervals and the energy is 5e-4 above the closed form (1e-3 for the time objective:
+#: the earliest arrival 1.4e-5 late)
+YAW_SMOOTHING = {"energy": 0.1, "weighted": 0.1, "time": 1e-3}
+
+#: control index of the surge speed per kind (None: no acceleration model)
+SURGE_INDEX = {Kind.HOVER: 0, Kind.TORPEDO: 0, Kind.GLIDER: None}
+#: control index of the yaw rate per kind
+YAW_INDEX = {Kind.HOVER: 3, Kind.TORPEDO: 1, Kind.GLIDER: 3}
+
+
+@dataclass(frozen=True)
+class Extras:
+    """The additions to a kind's NLP (part of the NLP's structure, so hashable).
+
+    Attributes
+    ----------
+    environment : Environment or None
+    accel : bool
+        The surge speed is a state with bounded rate of change.
+    yaw_power : bool
+        ``P += k_yaw |r|^3`` [W].
+    samples : int
+        Interior clearance samples per interval (seabed, zones).
+    """
+
+    environment: Environment | None = None
+    accel: bool = False
+    yaw_power: bool = False
+    samples: int = 20
+
+    @property
+    def smooth_yaw(self) -> bool:
+        """Regularise the yaw rate (in a current: the crab angle differs from the start
+        heading, which would otherwise leave the node yaws zigzagging at no cost)."""
+        env = self.environment
+        return env is not None and env.current is not None
+
+    @property
+    def current_controls(self) -> bool:
+        """The current at the chord midpoint is a control (a non-uniform field)."""
+        env = self.environment
+        return env is not None and env.current is not None and not env.current.is_uniform
+
+    @property
+    def nx(self) -> int:
+        """Extra node states: the surge speed, the previous interval's yaw rate."""
+        return int(self.accel) + int(self.smooth_yaw)
+
+    @property
+    def nu(self) -> int:
+        """Extra interval controls: the acceleration, then the midpoint current."""
+        return int(self.accel) + 3 * int(self.current_controls)
+
+    @property
+    def clearance(self) -> bool:
+        """Seabed or zones to keep clear of."""
+        env = self.environment
+        return env is not None and (env.seabed is not None or bool(env.zones))
+
+    @property
+    def fractions(self) -> list[float]:
+        """Chord fractions at which the clearance is enforced."""
+        n = self.samples
+        return [j / (n + 1.0) for j in range(n + 1)]
+
+
+def extras_for(vehicle: Vehicle, environment: Environment | None, samples: int = 20) -> Extras:
+    """The :class:`Extras` a vehicle and environment need (all off for the paper's)."""
+    env = None if environment is None or environment.is_calm else environment
+    accel = (math.isfinite(vehicle.max_acceleration) or math.isfinite(vehicle.max_deceleration))
+    if accel and SURGE_INDEX[vehicle.kind] is None:
+        accel = False  # rejected by Vehicle.check_limits; kept safe here
+    return Extras(env, accel, vehicle.k_yaw > 0, samples if env is not None else 20)
+
+
+def current_at(extras: Extras, cur_u: ca.SX) -> ca.SX:
+    """The midpoint current of an interval [m/s]: constant, the control, or zero."""
+    env = extras.environment
+    if env is None or env.current is None:
+        return ca.SX.zeros(3)
+    if env.current.is_uniform:
+        const: ca.SX = env.current.symbolic(ca.SX.zeros(3), ca.SX(0.0))
+        return const
+    return cur_u
+
+
+def extra_path(extras: Extras, vehicle_kind: Kind, uc: ca.SX, ux: ca.SX, xs: ca.SX,
+               h: ca.SX, p_abs: ca.SX, t_abs: ca.SX, ground: ca.SX,
+               field: Callable[[ca.SX, ca.SX], ca.SX]
+               ) -> tuple[list[ca.SX], list[float], list[float]]:
+    """Stage-local constraints ``lo <= g <= hi`` of the extras (see module docstring).
+
+    ``p_abs``/``t_abs``: the node's absolute position [m] and time [s]; ``ground``: the
+    interval's ground velocity [m/s]; ``ux``: the extra controls; ``xs``: the extra states;
+    ``field(q, t)``: the current at a point (the field, or its linearisation).
+    """
+    g: list[ca.SX] = []
+    lo: list[float] = []
+    hi: list[float] = []
+    if extras.accel:
+        i = SURGE_INDEX[vehicle_kind]
+        if i is not None:
+            g.append(uc[i] - (xs[0] + 0.5 * h * ux[0]))
+            lo.append(0.0)
+            hi.append(0.0)
+    env = extras.environment
+    if env is None:
+        return g, lo, hi
+    if extras.current_controls and env.current is not None:
+        c = ux[int(extras.accel):int(extras.accel) + 3]
+        mid = field(p_abs + 0.5 * h * ground, t_abs + 0.5 * h)
+        g.append(c - mid)
+        lo += [0.0] * 3
+        hi += [0.0] * 3
+    if extras.clearance:
+        for f in extras.fractions:
+            q = p_abs + f * h * ground
+            if env.seabed is not None:
+                g.append(q[2] - (env.seabed.symbolic(q[0], q[1]) - env.min_altitude))
+                lo.append(-math.inf)
+                hi.append(0.0)
+            for zone in env.zones:
+                g.append(zone.symbolic_clearance(q))
+                lo.append(0.0)
+                hi.append(math.inf)
+    return g, lo, hi
+
+
+def yaw_power(extras: Extras, uc: ca.SX, k_yaw: ca.SX, kind: Kind) -> ca.SX:
+    """``k_yaw |r|^3`` [W] when the vehicle has a yaw power constant, else 0."""
+    if not extras.yaw_power:
+        return ca.SX(0.0)
+    r = uc[YAW_INDEX[kind]]
+    return k_yaw * ca.fabs(r) ** 3

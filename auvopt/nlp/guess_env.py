@@ -1,0 +1,110 @@
+"""The initial guess in an environment: the baseline's path moved clear of the seabed and
+around no-go zones, with the water-relative controls a current implies.
+
+The baseline plans in still water over no terrain; its path is only a guess here:
+
+- *seabed*: every node deeper than ``floor(x, y) - margin`` is lifted to it (not above the
+  surface); the margin is 2 % of the mission's length scale, at least 0.5 m;
+- *zones*: nodes within 1.2 outer radii of a zone's axis (at a depth the zone covers) are
+  moved, at the same along-track position, onto that circle, on the side of the axis the
+  leg passes (the nearer side; ``side=1`` takes the far side, the second try);
+- the yaw of moved nodes follows the new path (central differences), keeping the
+  baseline's winding.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from auvopt.environment import Environment
+from auvopt.environment.zones import Cylinder, Sphere
+
+__all__ = ["clear_path", "follow_path_yaw", "midpoint_current"]
+
+FloatArray = NDArray[np.float64]
+DETOUR = 1.2    # detour radius / zone outer radius
+
+
+def midpoint_current(env: Environment | None, pos: FloatArray, times: FloatArray
+                     ) -> FloatArray:
+    """The current at each chord's midpoint (space and time), shape (N, 3) [m/s]."""
+    n = len(pos) - 1
+    if env is None or env.current is None:
+        return np.zeros((n, 3))
+    mid = 0.5 * (pos[1:] + pos[:-1])
+    return np.asarray(env.current.velocity(mid, 0.5 * (times[1:] + times[:-1])), dtype=float)
+
+
+def _lift(env: Environment, pos: FloatArray, margin: float) -> FloatArray:
+    floor = np.asarray(env.floor(pos[:, :2]), dtype=float)
+    target = np.maximum(floor - margin, 0.0)
+    out: FloatArray = np.array(pos, dtype=float)
+    out[:, 2] = np.where(pos[:, 2] > target, target, pos[:, 2])
+    return out
+
+
+def _covers_depth(zone: Cylinder | Sphere, z: FloatArray) -> NDArray[np.bool_]:
+    if isinstance(zone, Sphere):
+        out: NDArray[np.bool_] = np.abs(z - zone.z) < DETOUR * zone.outer_radius
+        return out
+    lo = -math.inf if zone.z_min is None else zone.z_min - zone.margin
+    hi = math.inf if zone.z_max is None else zone.z_max + zone.margin
+    return (z >= lo) & (z <= hi)
+
+
+def _detour(zone: Cylinder | Sphere, pos: FloatArray, a: FloatArray, b: FloatArray,
+            side: int) -> FloatArray:
+    """Move the nodes of one leg (``a -> b``) that come near ``zone`` onto its detour arc."""
+    c = np.asarray(zone.center_xy, dtype=float)
+    chord = b[:2] - a[:2]
+    length = float(np.hypot(*chord))
+    direction = chord / length if length > 0 else np.array([1.0, 0.0])
+    normal = np.array([-direction[1], direction[0]])
+    offset = float(np.dot(a[:2] - c, normal))        # where the leg passes the axis
+    n = normal * (1.0 if offset >= 0 else -1.0) * (1.0 if side == 0 else -1.0)
+    radius = DETOUR * zone.outer_radius
+    rel = pos[:, :2] - c
+    along = rel @ direction
+    near = (np.hypot(rel[:, 0], rel[:, 1]) < radius) & (np.abs(along) < radius)
+    near &= _covers_depth(zone, pos[:, 2])
+    out: FloatArray = np.array(pos, dtype=float)
+    across = np.sqrt(np.maximum(radius**2 - along**2, 0.0))
+    moved = c + along[:, None] * direction + across[:, None] * n
+    out[near, :2] = moved[near]
+    return out
+
+
+def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[int, int]],
+               length_scale: float, side: int = 0) -> FloatArray:
+    """The guess path (absolute positions, shape (N+1, 3)) clear of the seabed and zones.
+
+    ``leg_ends``: node index ranges ``(first, last)`` of each leg; the nodes at the ends
+    (mission waypoints) are never moved.
+    """
+    if env is None:
+        return pos
+    out: FloatArray = np.array(pos, dtype=float)
+    for first, last in leg_ends:
+        inner = slice(first + 1, last)
+        for zone in env.zones:
+            out[inner] = _detour(zone, out[inner], out[first], out[last], side)
+        if env.seabed is not None:
+            out[inner] = _lift(env, out[inner], max(0.5, 0.02 * length_scale))
+    return out
+
+
+def follow_path_yaw(pos: FloatArray, yaw: FloatArray, moved: NDArray[np.bool_]) -> FloatArray:
+    """Yaw of moved nodes along the path's central difference, unwrapped near ``yaw``."""
+    out: FloatArray = np.array(yaw, dtype=float)
+    d = np.zeros_like(pos[:, :2])
+    d[1:-1] = pos[2:, :2] - pos[:-2, :2]
+    d[-1] = pos[-1, :2] - pos[-2, :2]
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    step = np.mod(heading - yaw + math.pi, 2 * math.pi) - math.pi
+    use = moved & (np.hypot(d[:, 0], d[:, 1]) > 1e-9)
+    use[0] = False  # the start heading is fixed
+    out[use] = yaw[use] + step[use]
+    return out
