@@ -7,11 +7,14 @@ Sub-commands, each registered by one small ``_add_<name>(subparsers)`` function 
     Table of the bundled vehicles and their key limits.
 ``plan``
     Baseline or optimised trajectory through ``--waypoint T,X,Y,Z`` options, as a table,
-    JSON or CSV, optionally also written to files and plotted.
+    JSON or CSV, optionally also written to files and plotted; ``--current``,
+    ``--seabed``, ``--min-altitude`` and ``--avoid`` set the environment
+    (:mod:`auvopt.cli_environment`).
 ``paper``
-    The scenario of Franchi et al. (WNS3 2018): baseline vs optimised for every vehicle.
+    The scenario of Franchi et al. (WNS3 2018): baseline vs optimised for every vehicle;
+    with ``--current`` also the drift table of :mod:`auvopt.paper_current`.
 ``tradeoff``
-    Energy vs arrival time of one leg (:mod:`auvopt.cli_tradeoff`).
+    Energy vs arrival time of one leg (:mod:`auvopt.cli_tradeoff`), same environment flags.
 
 Exit status: 0 on success, 2 on a user error (any :class:`~auvopt.AuvoptError`, a bad
 command line, an unwritable file, matplotlib missing for a plot), which is reported as
@@ -31,18 +34,29 @@ from typing import TYPE_CHECKING, NoReturn, TextIO
 
 from auvopt import __version__
 from auvopt.baseline import check_path
+from auvopt.cli_environment import (
+    CURRENT_FORMS,
+    add_environment_arguments,
+    describe_environment,
+    environment_from_args,
+    parse_current,
+)
 from auvopt.cli_tradeoff import add_tradeoff
+from auvopt.drift import drift
+from auvopt.environment import CurrentField, Environment
 from auvopt.errors import AuvoptError, InvalidInput
 from auvopt.export import format_rows, to_csv, to_json, trajectory_rows
 from auvopt.nlp.planner import PlanWarning, plan
 from auvopt.nlp.problem import SOLVERS, Objective
 from auvopt.ns3 import write_waypoints
 from auvopt.paper import run_paper
+from auvopt.paper_current import run_paper_current
 from auvopt.plotting import MISSING_MATPLOTLIB, figure_path, plot_xz, require_matplotlib
 from auvopt.thinning import thin
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import GliderParams, HoverParams, TorpedoParams, Vehicle
 from auvopt.vehicle_file import bundled_vehicles, load_bundled, load_vehicle
+from auvopt.verify import verify
 from auvopt.waypoint import Waypoint
 
 __all__ = ["DEFAULT_PAPER_FIGURE", "build_parser", "main", "parse_waypoint"]
@@ -222,8 +236,9 @@ def _add_vehicles(subparsers: Subparsers) -> None:
 # plan
 
 
-def _make_plan(vehicle: Vehicle, args: argparse.Namespace) -> Trajectory:
-    """Run the planner the options ask for."""
+def _make_plan(vehicle: Vehicle, args: argparse.Namespace, env: Environment | None
+               ) -> Trajectory:
+    """Run the planner the options ask for (the baseline ignores ``env``)."""
     waypoints: list[Waypoint] = args.waypoint
     if args.planner == "baseline":
         given = [f"--{n.replace('_', '-')}" for n in _NLP_ONLY if getattr(args, n) is not None]
@@ -231,9 +246,47 @@ def _make_plan(vehicle: Vehicle, args: argparse.Namespace) -> Trajectory:
             raise InvalidInput(f"{', '.join(given)}: only for --planner nlp")
         if any(w.t is None for w in waypoints):
             raise InvalidInput("free times ('-' or 'free') need --planner nlp")
+        if env is not None:
+            env.check_mission(waypoints)
         return check_path(vehicle, waypoints)
     options = {n: getattr(args, n) for n in _NLP_ONLY[1:] if getattr(args, n) is not None}
-    return plan(vehicle, waypoints, objective=args.objective or "energy", **options)
+    return plan(vehicle, waypoints, objective=args.objective or "energy", environment=env,
+                **options)
+
+
+def _baseline_drift(vehicle: Vehicle, waypoints: Sequence[Waypoint], current: CurrentField,
+                    baseline: Trajectory | None) -> str:
+    """The line on how far the rule-based plan (made when None) drifts in ``current``."""
+    if baseline is None:
+        if any(w.t is None for w in waypoints):
+            return "baseline drift: not computed (free times; the baseline needs every time)"
+        try:
+            baseline = check_path(vehicle, waypoints)
+        except AuvoptError as exc:
+            return f"baseline drift: no rule-based plan ({_one_line(str(exc))})"
+    report = drift(baseline, current, waypoints)
+    return (f"baseline drift in the current (rule-based plan made for still water, flown "
+            f"blind): final miss {report.final_miss:.3g} m, max miss {report.max_miss:.3g} m")
+
+
+def _environment_notes(vehicle: Vehicle, args: argparse.Namespace, env: Environment,
+                       traj: Trajectory) -> list[str]:
+    """What the output says about the environment: what it holds, the baseline's drift.
+
+    With ``--planner baseline`` also whether the baseline passes
+    :func:`auvopt.verify.verify` in the environment (it is planned without it).
+    """
+    waypoints: list[Waypoint] = args.waypoint
+    notes = [f"environment: {describe_environment(env)}"]
+    baseline = traj if args.planner == "baseline" else None
+    if baseline is not None:
+        report = verify(vehicle, baseline, waypoints, environment=env)
+        verdict = ("passes verify in it" if report.passed
+                   else f"fails verify in it ({', '.join(sorted(report.names))})")
+        notes.append(f"the rule-based baseline ignores the environment and {verdict}")
+    if env.current is not None:
+        notes.append(_baseline_drift(vehicle, waypoints, env.current, baseline))
+    return notes
 
 
 def _as_table(traj: Trajectory, vehicle: Vehicle) -> str:
@@ -276,18 +329,29 @@ def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace) -
 
 
 def _run_plan(args: argparse.Namespace) -> int:
-    """``auvopt plan``."""
+    """``auvopt plan``.
+
+    With an environment, its description and (with a current) the baseline's drift follow
+    the table on stdout, or go to stderr as ``auvopt: note:`` lines for JSON and CSV.
+    """
+    env = environment_from_args(args)
     vehicle = load_vehicle(args.vehicle)
     if args.plot:
         figure_path(args.plot)
         require_matplotlib()
-    traj = _make_plan(vehicle, args)
+    traj = _make_plan(vehicle, args, env)
+    notes = [] if env is None else _environment_notes(vehicle, args, env, traj)
     if args.thin is not None:
         # the baseline records no user waypoints: keep them by time (the NLP's grid does)
         keep = [w.t for w in args.waypoint] if args.planner == "baseline" else []
         traj = thin(traj, args.thin, keep_times=[t for t in keep if t is not None])
     _write_files(traj, vehicle, args)
     print(_render(traj, vehicle, args.format), end="")
+    for note in notes:
+        if args.format == "table":
+            print(note)
+        else:
+            _say("note", note)
     return EXIT_OK
 
 
@@ -320,6 +384,7 @@ def _add_plan(subparsers: Subparsers) -> None:
                         "time (for everything printed and written)")
     p.add_argument("--ns3", metavar="FILE",
                    help="also write an ns-3 waypoint file ('time x y z' per line, z depth)")
+    add_environment_arguments(p)
     p.set_defaults(handler=_run_plan)
 
 
@@ -342,11 +407,15 @@ def _paper_figure(args: argparse.Namespace) -> str | None:
 
 
 def _run_paper(args: argparse.Namespace) -> int:
-    """``auvopt paper``."""
+    """``auvopt paper`` (with ``--current``, the drift table after the normal output)."""
+    current = None if args.current is None else parse_current(args.current)
     result = run_paper(figure=_paper_figure(args), solver=args.solver, grid=args.grid)
     print(result.format())
     if result.figure is not None:
         print(f"\nFigure (x-z paths, baseline vs optimised): {result.figure}")
+    if current is not None:
+        print()
+        print(run_paper_current(current, solver=args.solver, grid=args.grid).format())
     return EXIT_OK
 
 
@@ -363,6 +432,9 @@ def _add_paper(subparsers: Subparsers) -> None:
     where.add_argument("--no-figure", action="store_true", help="draw no figure")
     p.add_argument("--solver", choices=SOLVERS, default="ipopt", help="nlp back end")
     p.add_argument("--grid", type=int, default=40, metavar="N", help="nlp intervals per leg")
+    p.add_argument("--current", metavar="U,V[,W]",
+                   help="also fly the scenario in this current and print the drift table "
+                        f"(baseline drift, NLP planned in the current); {CURRENT_FORMS}")
     p.set_defaults(handler=_run_paper)
 
 

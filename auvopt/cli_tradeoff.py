@@ -1,4 +1,8 @@
-"""``auvopt tradeoff``: the energy-vs-arrival-time front of one leg from the shell."""
+"""``auvopt tradeoff``: the energy-vs-arrival-time front of one leg from the shell.
+
+The environment flags ``--current``, ``--seabed``, ``--min-altitude`` and ``--avoid``
+(:mod:`auvopt.cli_environment`) plan every point of the front in that environment.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +12,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from auvopt.cli_environment import (
+    add_environment_arguments,
+    describe_environment,
+    environment_from_args,
+)
 from auvopt.errors import InvalidInput
 from auvopt.nlp.problem import SOLVERS
 from auvopt.vehicle_file import bundled_vehicles, load_vehicle
@@ -51,6 +60,7 @@ def parse_times(spec: str) -> list[float]:
 def _run(args: argparse.Namespace) -> int:
     from auvopt.fronts import tradeoff
 
+    env = environment_from_args(args)
     vehicle = load_vehicle(args.vehicle)
     if args.plot:
         from auvopt.plotting import figure_path, require_matplotlib
@@ -63,7 +73,10 @@ def _run(args: argparse.Namespace) -> int:
     front = tradeoff(vehicle, Waypoint(0.0, *args.start), Waypoint(None, *args.stop),
                      arrival_times=args.times, n=args.n, engine=args.engine,
                      workers=args.workers, scheduler=args.scheduler,
-                     progress=False if args.no_progress else None, **options)
+                     progress=False if args.no_progress else None, environment=env,
+                     **options)
+    if env is not None:
+        print(f"environment: {describe_environment(env)}")
     print(front.format())
     if args.csv:
         front.to_csv(args.csv)
@@ -101,4 +114,5 @@ def add_tradeoff(subparsers: Subparsers) -> None:
     p.add_argument("--grid", type=int, default=40, metavar="N", help="nlp intervals per leg")
     p.add_argument("--solver", choices=SOLVERS, default="ipopt", help="nlp back end")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_environment_arguments(p)
     p.set_defaults(handler=_run)

@@ -217,11 +217,11 @@ class RankineVortex(CurrentField):
         object.__setattr__(self, "x0", finite("RankineVortex.x0", self.x0))
         object.__setattr__(self, "y0", finite("RankineVortex.y0", self.y0))
         object.__setattr__(self, "radius", positive("RankineVortex.radius", self.radius))
-        if isinstance(self.max_speed, (int, float)) and self.max_speed < 0:
+        speed = finite("RankineVortex.max_speed", self.max_speed)
+        if speed < 0.0:
             raise InvalidInput(f"RankineVortex.max_speed must be >= 0 (use clockwise=True to "
-                               f"reverse the rotation), got {self.max_speed:g}")
-        object.__setattr__(self, "max_speed", nonnegative("RankineVortex.max_speed",
-                                                          self.max_speed))
+                               f"reverse the rotation), got {speed:g}")
+        object.__setattr__(self, "max_speed", speed)
         if not isinstance(self.clockwise, (bool, np.bool_)):
             raise InvalidInput(f"RankineVortex.clockwise must be a bool, got {self.clockwise!r}")
         object.__setattr__(self, "clockwise", bool(self.clockwise))

@@ -142,7 +142,12 @@ def _broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory,
 
     report = verify(vehicle, traj, [traj.waypoints[0], traj.waypoints[-1]],
                     allowed_pitch_jumps=traj.lumped_pitch_resets, environment=environment)
-    return ", ".join(sorted(report.names))
+    names = set(report.names)
+    if math.isfinite(vehicle.max_acceleration) or math.isfinite(vehicle.max_deceleration):
+        # its segments start and stop at full speed: a long one passes the mean-speed
+        # check, but its energy at the mean speed is not what a real start costs
+        names.add("max_acceleration")
+    return ", ".join(sorted(names))
 
 
 def _targets(wps: Sequence[Waypoint], times: list[float], fixed: list[bool]) -> list[float]:

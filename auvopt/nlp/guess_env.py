@@ -7,7 +7,10 @@ The baseline plans in still water over no terrain; its path is only a guess here
   surface); the margin is 2 % of the mission's length scale, at least 0.5 m;
 - *zones*: nodes within 1.2 outer radii of a zone's axis (at a depth the zone covers) are
   moved, at the same along-track position, onto that circle, on the side of the axis the
-  leg passes (the nearer side; ``side=1`` takes the far side, the second try);
+  leg passes (the nearer side; :class:`Guess` ``zone_side=1`` takes the far side);
+- *around high ground* (:class:`Guess` ``seabed_around``, a later try): the nodes of a leg
+  below the floor are first treated as one circular obstacle (their horizontal centroid,
+  radius their largest distance from it) and detoured like a zone;
 - the yaw of moved nodes follows the new path (central differences), keeping the
   baseline's winding.
 """
@@ -15,6 +18,7 @@ The baseline plans in still water over no terrain; its path is only a guess here
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,10 +26,30 @@ from numpy.typing import NDArray
 from auvopt.environment import Environment
 from auvopt.environment.zones import Cylinder, Sphere
 
-__all__ = ["clear_path", "follow_path_yaw", "midpoint_current"]
+__all__ = ["STRAIGHT", "Guess", "clear_path", "follow_path_yaw", "midpoint_current"]
 
 FloatArray = NDArray[np.float64]
 DETOUR = 1.2    # detour radius / zone outer radius
+
+
+@dataclass(frozen=True)
+class Guess:
+    """Which way the initial guess goes past obstacles.
+
+    Attributes
+    ----------
+    zone_side : int
+        0: each zone on the side the straight path passes it; 1: the far side.
+    seabed_around : bool
+        Go around high ground (horizontally) instead of over it.
+    """
+
+    zone_side: int = 0
+    seabed_around: bool = False
+
+
+#: the first guess: zones on the nearer side, over high ground
+STRAIGHT = Guess()
 
 
 def midpoint_current(env: Environment | None, pos: FloatArray, times: FloatArray
@@ -77,8 +101,19 @@ def _detour(zone: Cylinder | Sphere, pos: FloatArray, a: FloatArray, b: FloatArr
     return out
 
 
+def _high_ground(env: Environment, pos: FloatArray, margin: float) -> Cylinder | None:
+    """The nodes below the floor as one circular obstacle (None when there are none)."""
+    floor = np.asarray(env.floor(pos[:, :2]), dtype=float)
+    blocked = pos[:, 2] > floor - margin
+    if not np.any(blocked):
+        return None
+    c = pos[blocked, :2].mean(axis=0)
+    radius = float(np.max(np.hypot(*(pos[blocked, :2] - c).T))) + margin
+    return Cylinder(float(c[0]), float(c[1]), radius=max(radius, margin))
+
+
 def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[int, int]],
-               length_scale: float, side: int = 0) -> FloatArray:
+               length_scale: float, guess: Guess | None = None) -> FloatArray:
     """The guess path (absolute positions, shape (N+1, 3)) clear of the seabed and zones.
 
     ``leg_ends``: node index ranges ``(first, last)`` of each leg; the nodes at the ends
@@ -86,13 +121,19 @@ def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[in
     """
     if env is None:
         return pos
+    guess = guess or STRAIGHT
     out: FloatArray = np.array(pos, dtype=float)
+    margin = max(0.5, 0.02 * length_scale)
     for first, last in leg_ends:
         inner = slice(first + 1, last)
         for zone in env.zones:
-            out[inner] = _detour(zone, out[inner], out[first], out[last], side)
-        if env.seabed is not None:
-            out[inner] = _lift(env, out[inner], max(0.5, 0.02 * length_scale))
+            out[inner] = _detour(zone, out[inner], out[first], out[last], guess.zone_side)
+        if env.seabed is None:
+            continue
+        mount = _high_ground(env, out[inner], margin) if guess.seabed_around else None
+        if mount is not None:
+            out[inner] = _detour(mount, out[inner], out[first], out[last], 0)
+        out[inner] = _lift(env, out[inner], margin)
     return out
 
 

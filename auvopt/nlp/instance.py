@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from auvopt.nlp.extras import SURGE_INDEX, YAW_INDEX, YAW_SMOOTHING
 from auvopt.nlp.guess import BaselinePlan, Phase
-from auvopt.nlp.guess_env import clear_path, follow_path_yaw, midpoint_current
+from auvopt.nlp.guess_env import STRAIGHT, Guess, clear_path, follow_path_yaw, midpoint_current
 from auvopt.nlp.problem import Objective
 from auvopt.nlp.solvers import Bounds
 from auvopt.nlp.transcription import Transcription
@@ -101,7 +101,7 @@ def _objective_weights(objective: Objective, time_price: float, e_ref: float,
 
 def _guess_path(tr: Transcription, vehicle: Vehicle, plan: BaselinePlan,
                 phases: Sequence[Phase], tb: FloatArray, origin: FloatArray, L: float,
-                side: int) -> tuple[FloatArray, FloatArray]:
+                guess: Guess) -> tuple[FloatArray, FloatArray]:
     """Guess positions (relative to ``origin``) and attitude at the nodes: the baseline's,
     moved clear of the seabed and zones (:mod:`auvopt.nlp.guess_env`)."""
     s, m = tr.structure, tr.structure.model
@@ -116,7 +116,7 @@ def _guess_path(tr: Transcription, vehicle: Vehicle, plan: BaselinePlan,
     for j, ph in enumerate(phases):
         legs.setdefault(ph.leg, []).extend([int(ends[j]), int(ends[j + 1])])
     leg_ends = [(min(v), max(v)) for v in legs.values()]
-    cleared = clear_path(env, pos, leg_ends, L, side)
+    cleared = clear_path(env, pos, leg_ends, L, guess)
     moved = np.any(np.abs(cleared - pos) > 1e-12, axis=1)
     att = att.copy()
     att[:, 0] = follow_path_yaw(cleared, att[:, 0], moved)
@@ -134,10 +134,10 @@ def _speed_states(u: FloatArray, h: FloatArray, kind: Kind, vehicle: Vehicle
 
 def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
                   plan: BaselinePlan, phases: Sequence[Phase], objective: Objective,
-                  time_price: float, side: int = 0) -> Instance:
+                  time_price: float, guess: Guess = STRAIGHT) -> Instance:
     """Parameters, bounds and initial guess for one mission (see module docstring).
 
-    ``side``: which way the guess passes no-go zones (0 the nearer side, 1 the far one).
+    ``guess``: which way the initial guess passes zones and high ground.
     """
     s, m, ex = tr.structure, tr.structure.model, tr.structure.extras
     counts = s.phase_intervals
@@ -148,7 +148,7 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     t0 = float(tm[0])
     T = max(1.0, float(tm[-1] - t0))
     base = plan.trajectory
-    pos, att = _guess_path(tr, vehicle, plan, phases, tb, origin, L, side)
+    pos, att = _guess_path(tr, vehicle, plan, phases, tb, origin, L, guess)
     h = np.diff(tm)
     sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
     cur = midpoint_current(ex.environment, pos + origin, tm)

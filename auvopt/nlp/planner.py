@@ -22,6 +22,7 @@ from auvopt.errors import AuvoptError, InfeasibleMission, InvalidInput, SolverEr
 from auvopt.mission import validate_mission
 from auvopt.nlp.extras import extras_for
 from auvopt.nlp.guess import BaselinePlan, Phase, baseline_for, phases_of, split_intervals
+from auvopt.nlp.guess_env import Guess
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.models import model_for
 from auvopt.nlp.problem import Objective, PlanOptions, parse_objective
@@ -124,34 +125,33 @@ class Planner:
         env = check_environment(environment)
         tries = _alternatives(vehicle, env, opts)
         failures: list[str] = []
-        for i, (label, alt_opts, side) in enumerate(tries):
-            last = i == len(tries) - 1
+        for label, alt_opts, guess in tries[:-1]:
             with warnings.catch_warnings():  # a failed try with another to come is no result
-                if not last:
-                    warnings.simplefilter("ignore", PlanWarning)
+                warnings.simplefilter("ignore", PlanWarning)
                 try:
-                    wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj,
-                                                                  alt_opts, env)
-                    out = self._attempt(vehicle, wps, plan_b, structure, phases, obj,
-                                        alt_opts, side)
+                    out = self._attempt(vehicle, waypoints, obj, alt_opts, env, guess)
                 except SolverError as err:
-                    if last:
-                        raise
                     failures.append(f"{label} failed: {err}")
                     continue
-            if out.status is not Status.BASELINE_FALLBACK or last:
-                notes = [*failures, *([label] if i or label != FIRST else [])]
-                if env is not None and env.zones and side == 0:
-                    notes.append(NEAR_SIDE)
-                return replace(out, message="; ".join([out.message, *notes]))
+            if out.status is not Status.BASELINE_FALLBACK:
+                return _noted(out, env, guess, failures, label)
             failures.append(f"{label} failed: {out.message}")
-        raise AssertionError("unreachable: the last try returns or raises")  # pragma: no cover
+        label, alt_opts, guess = tries[-1]
+        try:
+            out = self._attempt(vehicle, waypoints, obj, alt_opts, env, guess)
+        except SolverError as err:
+            if not failures:
+                raise
+            raise SolverError(f"{err}; before that: " + "; ".join(failures),
+                              baseline_breaks=err.baseline_breaks) from err
+        return _noted(out, env, guess, failures, label)
 
-    def _attempt(self, vehicle: Vehicle, wps: list[Waypoint], plan_b: BaselinePlan,
-                 structure: Structure, phases: list[Phase], obj: Objective,
-                 opts: PlanOptions, side: int) -> Trajectory:
+    def _attempt(self, vehicle: Vehicle, waypoints: Sequence[Waypoint], obj: Objective,
+                 opts: PlanOptions, env: Environment | None, guess: Guess) -> Trajectory:
+        """One solve from one initial guess, verified, or the baseline fallback."""
+        wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj, opts, env)
         tr0 = self.built(structure).transcription
-        inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price, side)
+        inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price, guess)
         equality = list(np.asarray(inst.bounds.lbg == inst.bounds.ubg))
         tr, solver = self.solver(structure, opts, False, equality)
         res = _guarded_solve(solver, opts.solver, inst)
@@ -164,21 +164,33 @@ NEAR_SIDE = ("no-go zones: a local optimum passing each zone on the side the str
 FIRST = "the baseline guess"
 
 
-def _alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions
-                  ) -> list[tuple[str, PlanOptions, int]]:
-    """The guesses to try in turn: ``(label, options, zone side)``.
+def _noted(out: Trajectory, env: Environment | None, guess: Guess, failures: list[str],
+           label: str) -> Trajectory:
+    """The result with what was tried before it, and the zones' local-optimum note."""
+    notes = [*failures, label] if failures else []
+    if env is not None and env.zones and guess.zone_side == 0:
+        notes.append(NEAR_SIDE)
+    return replace(out, message="; ".join([out.message, *notes])) if notes else out
 
-    After the baseline's own guess: around no-go zones the far side of each; for a glider
-    in a current, one dive and climb per leg (``yoyos=1``: holding a course against a
-    current needs a glider to keep gliding, deeper than the baseline's single dive).
+
+def _alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions
+                  ) -> list[tuple[str, PlanOptions, Guess]]:
+    """The guesses to try in turn: ``(label, options, guess)``.
+
+    After the baseline's own guess (over high ground, each zone on the nearer side): the
+    far side of every zone; around high ground; for a glider in a current one dive and
+    climb per leg (``yoyos=1``: holding a course against a current needs a glider to keep
+    gliding, deeper than the baseline's single dive).
     """
-    tries = [(FIRST, opts, 0)]
+    tries = [(FIRST, opts, Guess())]
     if env is not None and env.zones:
-        tries.append(("the far-side detour around every no-go zone", opts, 1))
+        tries.append(("the far-side detour around every no-go zone", opts, Guess(1)))
+    if env is not None and env.seabed is not None:
+        tries.append(("a detour around the high ground", opts, Guess(seabed_around=True)))
     if (env is not None and env.current is not None and vehicle.kind is Kind.GLIDER
             and opts.yoyos is None):
         tries.append(("a dive and climb per leg (yoyos=1) in the current",
-                      replace(opts, yoyos=1), 0))
+                      replace(opts, yoyos=1), Guess()))
     return tries
 
 
@@ -314,6 +326,9 @@ def fallback(vehicle: Vehicle, wps: Sequence[Waypoint], plan_b: BaselinePlan, re
         breaks = tuple(plan_b.unusable.split(", "))
         detail = (f"needs {base.energy:.6g} J of a {vehicle.battery_capacity:.6g} J battery"
                   if "battery" in breaks else "")
+        if environment is not None and not environment.is_calm:
+            detail = (detail + " (it plans for still water and no terrain: in this "
+                      "environment its water-relative motion and energy differ)").lstrip()
         raise SolverError(
             f"{vehicle.name}: no trajectory found: the optimisation failed ({reason}) and the "
             f"rule-based plan breaks {plan_b.unusable} {detail}".rstrip(),

@@ -112,21 +112,21 @@ def _fatrop_options(max_iter: int, tol: float, equality: list[bool]) -> dict[str
 
 def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
                  warm: bool = False, equality: list[bool] | None = None) -> ca.Function:
-    """The CasADi ``nlpsol`` Function of back end ``name`` for this transcription (with its
-    own derivative functions where it has them, see
+    """The CasADi ``nlpsol`` Function of back end ``name`` for this transcription (IPOPT
+    with the transcription's own derivative functions where it has them, see
     :attr:`~auvopt.nlp.transcription.Transcription.derivatives`)."""
     extra = tr.derivatives
     if name == "ipopt":
         return ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp,
                          {**_ipopt_options(max_iter, tol, warm), **extra})
-    if name == "sqp-osqp":
-        return ca.nlpsol("auvopt_sqp", "sqpmethod", tr.nlp,
-                         {**_sqp_options(max_iter, tol), **extra})
+    if name == "sqp-osqp":  # sqpmethod wants other derivative names (jac_fg): its own AD
+        return ca.nlpsol("auvopt_sqp", "sqpmethod", tr.nlp, _sqp_options(max_iter, tol))
     if name == "fatrop":
         if equality is None:
             raise ValueError("fatrop needs the equality flags of the constraints")
+        # fatrop derives its own stage-wise derivatives (it rejects jac_g / hess_lag)
         return ca.nlpsol("auvopt_fatrop", "fatrop", tr.nlp,
-                         {**_fatrop_options(max_iter, tol, equality), **extra})
+                         _fatrop_options(max_iter, tol, equality))
     raise ValueError(f"unknown solver back end {name!r}")
 
 

@@ -22,7 +22,6 @@ yaw smoothing ``S = sum_k h_k (r_k - r_{k-1})^2`` (``w_S > 0`` only in a current
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -30,7 +29,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from auvopt.environment import CurrentField, DepthProfileCurrent, GriddedCurrent
+from auvopt.environment import DepthProfileCurrent, GriddedCurrent
 from auvopt.nlp.extras import (
     EXTRA_PARAMS,
     YAW_INDEX,
@@ -40,6 +39,7 @@ from auvopt.nlp.extras import (
     yaw_power,
 )
 from auvopt.nlp.models import KindModel
+from auvopt.nlp.spline_field import current_function, spline_derivatives, taylor_size
 
 __all__ = ["COMMON_PARAMS", "Structure", "Transcription"]
 
@@ -128,7 +128,7 @@ class Transcription:
         return np.array([np.arange(self.u_slice(k).start, self.u_slice(k).stop)
                          for k in range(s.n_intervals)], dtype=np.int64)
 
-    def _kinematics(self, x: ca.SX, u: ca.SX, p: ca.SX) -> dict[str, ca.SX]:
+    def kinematics(self, x: ca.SX, u: ca.SX, p: ca.SX) -> dict[str, ca.SX]:
         """Interval quantities in SI units: length ``h``, mid-interval attitude, ground
         velocity, the node's absolute position and time, and the control/state parts."""
         m, ex = self.structure.model, self.structure.extras
@@ -146,54 +146,12 @@ class Transcription:
                 "ux": ux, "xs": x[3 + na + 2:], "p_abs": origin + L * x[:3],
                 "t_abs": p[nc + 3] + T * x[3 + na]}
 
-    def _midpoint(self, kin: dict[str, ca.SX]) -> ca.SX:
+    def midpoint(self, kin: dict[str, ca.SX]) -> ca.SX:
         """``(m, t_mid)``: the chord's midpoint [m] and mid time [s], shape (4, 1)."""
         return ca.vertcat(kin["p_abs"] + 0.5 * kin["h"] * kin["ground"],
                           kin["t_abs"] + 0.5 * kin["h"])
 
-    @property
-    def _current(self) -> CurrentField:
-        """The mission's current field (only called where there is one)."""
-        env = self.structure.extras.environment
-        if env is None or env.current is None:
-            raise ValueError("this transcription has no current field")
-        return env.current
-
-    @property
-    def _nz(self) -> int:
-        """Arguments of the current: ``z = (m, t)``, or ``m`` for a steady field."""
-        return 4 if self._current.time_dependent else 3
-
-    def _taylor(self) -> tuple[ca.Function, ca.Function]:
-        """``z -> (z, c, vec J)`` (length :meth:`taylor_size`) and ``(z, lam) -> vec H`` with
-        ``H = d^2 (lam^T c) / dz^2``: the current's Taylor data at ``z`` (:attr:`_nz`)."""
-        cur, nz = self._current, self._nz
-        zs, lam = ca.SX.sym("z", nz), ca.SX.sym("lam", 3)
-        c = cur.symbolic(zs[:3], zs[3] if nz == 4 else ca.SX(0.0))
-        first = ca.Function("current_taylor", [zs],
-                            [ca.vertcat(zs, c, ca.vec(ca.jacobian(c, zs)))])
-        second = ca.Function("current_hessian", [zs, lam],
-                             [ca.vec(ca.hessian(ca.dot(lam, c), zs)[0])])
-        return first, second
-
-    def taylor_size(self) -> int:
-        """Taylor data per interval: ``z0`` (nz), ``c`` (3), ``J`` (3 x nz)."""
-        return 4 * self._nz + 3
-
-    def _field(self, coeffs: ca.SX | None) -> Callable[[ca.SX, ca.SX], ca.SX]:
-        """The current at a point: exact, or its first-order expansion from Taylor data
-        ``coeffs = (z0, c0, vec J0)`` (see :meth:`_taylor`): ``c0 + J0 (z - z0)``."""
-        env = self.structure.extras.environment
-        if env is None or env.current is None:
-            return lambda q, t: ca.SX.zeros(3)
-        if coeffs is None:
-            return env.current.symbolic
-        nz = self._nz
-        z0, c0 = coeffs[:nz], coeffs[nz:nz + 3]
-        j0 = ca.reshape(coeffs[nz + 3:4 * nz + 3], 3, nz)
-        return lambda q, t: c0 + ca.mtimes(j0, ca.vertcat(q, t)[:nz] - z0)
-
-    def _current_rows(self, k: int) -> slice:
+    def current_rows(self, k: int) -> slice:
         """Rows of interval ``k``'s three current equalities in ``g``."""
         m, ex = self.structure.model, self.structure.extras
         n_model = int(m.path(ca.SX.sym("u", m.n_u), ca.SX.sym("p", len(m.param_names))).numel())
@@ -205,17 +163,18 @@ class Transcription:
         """``F(x, u, p) -> (x_next, stage_energy [J], path, smoothing)`` for one interval
         (the smoothing ``h (r_k - r_{k-1})^2`` of :mod:`auvopt.nlp.extras`, or 0).
 
-        ``linearised``: ``F(x, u, p, coeffs)`` with the current from its Taylor
-        coefficients (exact where they were taken at this interval's midpoint; the
-        derivatives of :attr:`derivatives` come from it).
+        ``linearised``: ``F(x, u, p, coeffs)`` with the current from its Taylor data (see
+        :mod:`auvopt.nlp.spline_field`; exact where they were taken at this interval's
+        midpoint; the derivatives of :attr:`derivatives` come from it).
         """
         m, s, ex = self.structure.model, self.structure, self.structure.extras
         x, u, p = ca.SX.sym("x", s.nx), ca.SX.sym("u", s.nu), ca.SX.sym("p", self.n_params)
-        coeffs = ca.SX.sym("coeffs", self.taylor_size() if linearised else 0)
+        cur = ex.environment.current if ex.environment is not None else None
+        coeffs = ca.SX.sym("coeffs", taylor_size(cur) if linearised and cur else 0)
         nm = len(m.param_names)
         prm, hotel, L = p[:nm], p[nm], p[nm + 4]
         k_yaw = p[nm + len(COMMON_PARAMS)]
-        kin = self._kinematics(x, u, p)
+        kin = self.kinematics(x, u, p)
         h, uc, ux, xs, ground = kin["h"], kin["uc"], kin["ux"], kin["xs"], kin["ground"]
         na = m.n_att
         next_extra = [xs[0] + h * ux[0]] if ex.accel else []
@@ -231,7 +190,7 @@ class Transcription:
         )
         power = m.power(kin["att_mid"], uc, prm) + yaw_power(ex, uc, k_yaw, m.kind)
         energy = h * (power + hotel)
-        field = self._field(coeffs if linearised else None)
+        field = current_function(cur, coeffs if linearised else None)
         g_extra, _, _ = extra_path(ex, m.kind, uc, ux, xs, h, kin["p_abs"], kin["t_abs"],
                                    ground, field)
         path = ca.vertcat(m.path(uc, prm), *g_extra)
@@ -278,53 +237,16 @@ class Transcription:
         A B-spline call inside CasADi's own Hessian is differentiated once per Hessian
         direction (tens of times per interval). Here the constraints are differentiated
         through the field's first-order expansion ``c0 + J0 (z - z0)`` about the midpoint
-        ``z0 = z(w)`` (see :meth:`_field`), and the Lagrangian gets
+        ``z0 = z(w)``, and the Lagrangian gets
         ``(z - z0)^T H (z - z0) / 2`` with ``H`` the Hessian of ``-lam_k^T c`` at ``z0``
-        (``lam_k`` the multipliers of interval ``k``'s equalities ``c_k - c(z) = 0``). At ``z0 = z``
-        both are exact; the spline is evaluated once per interval for its value and
+        (``lam_k`` the multipliers of interval ``k``'s equalities ``c_k - c(z) = 0``). At
+        ``z0 = z`` both are exact; the spline is evaluated once per interval for its value and
         gradient and once for the weighted Hessian. Empty for every other NLP.
         """
         env = self.structure.extras.environment
         if env is None or not isinstance(env.current, INTERPOLATED):
             return {}
-        w, p, g, f = self.nlp["x"], self.nlp["p"], self.nlp["g"], self.nlp["f"]
-        n, nz, nt = self.structure.n_intervals, self._nz, self.taylor_size()
-        (first, second), step = self._taylor(), self.step_function(linearised=True)
-        coeffs = ca.SX.sym("coeffs", nt * n)
-        lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
-        z = [self._midpoint(self._kinematics(w[self.x_slice(k)], w[self.u_slice(k)], p))[:nz]
-             for k in range(n)]
-        of_w = ca.Function("current_coeffs", [w, p], [ca.vertcat(*[first(zk) for zk in z])])
-        curv = ca.Function("current_curvature", [w, p, lam_g], [ca.vertcat(
-            *[second(zk, -lam_g[self._current_rows(k)]) for k, zk in enumerate(z)])])
-        g_lin: list[ca.SX] = []
-        hq = ca.SX.sym("curvature", nz * nz * n)
-        quad = ca.SX(0)
-        for k in range(n):
-            ck = coeffs[nt * k:nt * (k + 1)]
-            x_next, _, path_k, _ = step(w[self.x_slice(k)], w[self.u_slice(k)], p, ck)
-            g_lin += [w[self.x_slice(k + 1)] - x_next, path_k]
-            dz = z[k] - ck[:nz]
-            hk = ca.reshape(hq[nz * nz * k:nz * nz * (k + 1)], nz, nz)
-            quad += 0.5 * ca.bilin(hk, dz, dz)
-        g_l = ca.vertcat(*g_lin)
-        jac = ca.Function("jac_spline_free", [w, p, coeffs], [ca.jacobian(g_l, w)])
-        gamma = lam_f * f + ca.dot(lam_g, g_l) + quad
-        hess = ca.Function("hess_spline_free", [w, p, lam_f, lam_g, coeffs, hq],
-                           [ca.triu(ca.hessian(gamma, w)[0])])
-        g_fun = ca.Function("g", [w, p], [g])
-        # MX wrappers: the spline data are computed once per call (one value-and-gradient
-        # and one weighted-Hessian call per interval), then the spline-free graphs run
-        wm, pm = ca.MX.sym("x", self.n_w), ca.MX.sym("p", self.n_params)
-        lfm, lgm = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
-        cm = of_w(wm, pm)
-        return {
-            "jac_g": ca.Function("nlp_jac_g", [wm, pm], [g_fun(wm, pm), jac(wm, pm, cm)],
-                                 ["x", "p"], ["g", "jac_g_x"]),
-            "hess_lag": ca.Function("nlp_hess_l", [wm, pm, lfm, lgm],
-                                    [hess(wm, pm, lfm, lgm, cm, curv(wm, pm, lgm))],
-                                    ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
-        }
+        return spline_derivatives(self, env.current)
 
     @cached_property
     def n_path(self) -> int:

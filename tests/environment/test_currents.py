@@ -63,8 +63,9 @@ def test_symbolic_jacobian_matches_finite_differences(field: CurrentField) -> No
                 math.hypot(p[0] - field.x0, p[1] - field.y0) - field.radius) < 1e-3:
             continue  # the kink at r = R
         h = 1e-6
-        fd = np.column_stack([(field.velocity([p + h * e], 1.0) - field.velocity([p - h * e], 1.0))[0]
-                              / (2 * h) for e in np.eye(3)])
+        fd = np.column_stack([(field.velocity([p + h * e], 1.0)
+                               - field.velocity([p - h * e], 1.0))[0] / (2 * h)
+                              for e in np.eye(3)])
         np.testing.assert_allclose(np.array(jac(p, 1.0)), fd, rtol=0, atol=1e-6)
 
 

@@ -162,3 +162,44 @@ class TestGriddedSeabed:
         xy = np.column_stack([RNG.uniform(-900, 900, 300), RNG.uniform(-300, 1200, 300)])
         np.testing.assert_allclose(s.depth(xy), symbolic_depth(s, xy), rtol=0, atol=1e-12)
         np.testing.assert_array_equal(s.depth(xy), s.depth(np.clip(xy, [-500, 0], [500, 800])))
+
+
+def test_same_spline_as_casadi_interpolant() -> None:
+    """The separable fit gives casadi.interpolant's not-a-knot B-spline (to its lsqr residual)."""
+    import casadi as ca
+
+    axes = (np.sort(RNG.uniform(0, 50, 6)), np.sort(RNG.uniform(0, 20, 5)), np.linspace(0, 9, 4))
+    u, v = RNG.normal(size=(6, 5, 4)), RNG.normal(size=(6, 5, 4))
+    ref = ca.interpolant("ref", "bspline", [a.tolist() for a in axes],
+                         np.stack([u.ravel(order="F"), v.ravel(order="F")], 1).ravel().tolist())
+    pts = np.column_stack([RNG.uniform(a[0], a[-1], 300) for a in axes])
+    out = GriddedCurrent(*axes, u, v).velocity(pts)
+    np.testing.assert_allclose(out[:, :2], np.array(ref(pts.T)).T, rtol=0, atol=1e-9)
+
+
+def test_gridded_symbolic_is_differentiable() -> None:
+    """d c / d p of the casadi call node matches central differences of velocity (1e-9)."""
+    from .helpers import jacobian
+
+    c = _current(with_time=False)
+    jac = jacobian(c)
+    h = 1e-3
+    for p in _interior(20)[0]:
+        fd = np.column_stack([(c.velocity([p + h * e]) - c.velocity([p - h * e]))[0] / (2 * h)
+                              for e in np.eye(3)])
+        np.testing.assert_allclose(np.array(jac(p, 0.0)), fd, rtol=0, atol=1e-9)
+
+
+def test_non_uniform_4d_grid_interpolates_its_nodes() -> None:
+    """Irregular axes in (x, y, z, t): the samples are reproduced to 1e-12 at every node.
+
+    (``casadi.interpolant``'s iterative fit misses them by ~0.3 here, for N(0, 1) data.)
+    """
+    shape = (8, 7, 5, 4)
+    axes = [np.sort(RNG.uniform(0, 10, n)) for n in shape]
+    u, v, w = (RNG.normal(size=shape) for _ in range(3))
+    c = GriddedCurrent(*axes[:3], u, v, w, axes[3])
+    idx = RNG.integers(0, shape, size=(300, 4))
+    q = np.column_stack([axes[i][idx[:, i]] for i in range(4)])
+    expected = np.column_stack([a[tuple(idx.T)] for a in (u, v, w)])
+    np.testing.assert_allclose(c.velocity(q[:, :3], q[:, 3]), expected, rtol=0, atol=1e-12)

@@ -16,6 +16,7 @@ import math
 import numpy as np
 import pytest
 
+import auvopt
 from auvopt import Environment, UniformCurrent, Waypoint
 
 START = Waypoint(0.0, 0.0, 0.0, 10.0)
@@ -131,3 +132,185 @@ def test_waypoint_below_the_seabed_is_infeasible(vehicle):
         plan(vehicle("remus"), [Waypoint(0.0, 0, 0, 0), Waypoint(100.0, 50, 0, 24.0)],
              environment=env)
     assert err.value.limit == "seabed"
+
+
+# ---------------------------------------------------------------- other kinds, fields
+def test_hover_crab_energy(vehicle, solved):
+    """Typhoon at constant depth: ``E = k_surge |g_h - c_h|^3 T`` (no heave)."""
+    typhoon = vehicle("typhoon")
+    c = np.array([0.1, -0.25, 0.0])
+    T = 150.0
+    wps = [Waypoint(0.0, 0.0, 0.0, 5.0), Waypoint(T, 60.0, 30.0, 5.0)]
+    traj = solved(typhoon, wps, environment=Environment(current=UniformCurrent(*c)))
+    g = (np.array(wps[1].position) - np.array(wps[0].position)) / T
+    k = typhoon.model.k_surge
+    expected = k * float(np.linalg.norm(g - c)) ** 3 * T
+    assert traj.energy == pytest.approx(expected, rel=5e-3)
+    assert traj.energy >= expected * (1 - 1e-6)
+
+
+def test_glider_in_a_cross_current_retries_with_a_yoyo(vehicle, solved):
+    from auvopt.paper import paper_scenario
+
+    glider = vehicle("seaglider")
+    env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
+    traj = solved(glider, paper_scenario(glider), environment=env)
+    assert "yoyos=1" in traj.message
+    # to hold its course it glides deeper than the stop, then climbs to it
+    assert traj.points[:, 2].max() > 40.0 + 1.0
+
+
+def _vortex_grid(vortex, x, y, z):
+    from auvopt import GriddedCurrent
+
+    X, Y, Z = np.meshgrid(x, y, z, indexing="ij")
+    v = vortex.velocity(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
+    return GriddedCurrent(x, y, z, v[:, 0].reshape(X.shape), v[:, 1].reshape(X.shape))
+
+
+def test_gridded_field_plans_like_the_analytic_one(vehicle, solved):
+    from auvopt import RankineVortex
+
+    remus = vehicle("remus")
+    vortex = RankineVortex(100.0, 30.0, radius=40.0, max_speed=0.5)
+    grid = _vortex_grid(vortex, np.linspace(-20, 220, 49), np.linspace(-100, 150, 51),
+                        np.linspace(0, 50, 3))
+    wps = [START, Waypoint(200.0, *STOP)]
+    analytic = solved(remus, wps, environment=Environment(current=vortex))
+    gridded = solved(remus, wps, environment=Environment(current=grid))
+    still = solved(remus, wps)
+    # the field is worth planning for: the vortex's favourable side saves energy
+    assert analytic.energy < 0.7 * still.energy
+    # a 5 m grid of a field with a kink at r = R: the spline differs by up to ~2 % there
+    assert gridded.energy == pytest.approx(analytic.energy, rel=0.02)
+
+
+def test_spline_derivatives_are_exact(vehicle):
+    """The custom jac_g / hess_lag of a gridded current equal CasADi's own AD."""
+    import casadi as ca
+
+    from auvopt import RankineVortex
+    from auvopt.nlp.instance import make_instance
+    from auvopt.nlp.planner import Planner
+    from auvopt.nlp.problem import Objective, PlanOptions
+
+    remus = vehicle("remus")
+    grid = _vortex_grid(RankineVortex(100.0, 30.0, radius=40.0, max_speed=0.5),
+                        np.linspace(-20, 220, 13), np.linspace(-100, 150, 14),
+                        np.linspace(0, 50, 3))
+    planner = Planner()
+    wps, plan_b, structure, phases = planner.prepare(
+        remus, [START, Waypoint(200.0, *STOP)], Objective.ENERGY, PlanOptions(grid=8),
+        Environment(current=grid))
+    tr = planner.built(structure).transcription
+    inst = make_instance(tr, remus, wps, plan_b, phases, Objective.ENERGY, 0.0)
+    rng = np.random.default_rng(3)
+    x = inst.w0 + 1e-2 * rng.standard_normal(inst.w0.size)
+    lam = rng.standard_normal(tr.nlp["g"].numel())
+    w, p, g, f = tr.nlp["x"], tr.nlp["p"], tr.nlp["g"], tr.nlp["f"]
+    jac = np.array(ca.Function("j", [w, p], [ca.jacobian(g, w)])(x, inst.p))
+    hess = np.array(ca.Function("h", [w, p], [ca.triu(ca.hessian(f + ca.dot(lam, g), w)[0])])(
+        x, inst.p))
+    mine = tr.derivatives
+    np.testing.assert_allclose(np.array(mine["jac_g"](x, inst.p)[1]), jac, rtol=0,
+                               atol=1e-12 * np.abs(jac).max())
+    np.testing.assert_allclose(np.array(mine["hess_lag"](x, inst.p, 1.0, lam)), hess, rtol=0,
+                               atol=1e-12 * np.abs(hess).max())
+
+
+def test_time_dependent_double_gyre(vehicle, solved):
+    from auvopt import DoubleGyre
+
+    remus = vehicle("remus")
+    gyre = DoubleGyre(A=0.3, eps=0.25, omega=2 * math.pi / 100.0, Lx=200.0, Ly=100.0)
+    wps = [Waypoint(0.0, 10.0, 20.0, 10.0), Waypoint(150.0, 190.0, 80.0, 10.0)]
+    traj = solved(remus, wps, environment=Environment(current=gyre))
+    assert traj.energy > 0
+
+
+# ---------------------------------------------------------------- dynamics options
+def test_acceleration_limit_energy_objective(vehicle, solved):
+    """From rest to rest the mean speed must be higher than d/T somewhere: E > k d^3/T^2."""
+    a = 0.05
+    base = vehicle("remus")
+    fast = base.with_options(max_acceleration=a, max_deceleration=a)
+    wps = [START, Waypoint(200.0, *STOP)]
+    free = solved(base, wps)
+    limited = solved(fast, wps)
+    assert free.energy == pytest.approx(45.0 * 200.0**3 / 200.0**2, rel=1e-6)
+    assert limited.energy > free.energy * 1.01
+    speeds = np.linalg.norm(np.diff(limited.points, axis=0), axis=1) / np.diff(limited.times)
+    assert speeds[0] <= a * (limited.times[1] - limited.times[0]) / 2 * (1 + 1e-6)
+
+
+def test_yaw_power_turning_mission(vehicle, solved):
+    """With k_yaw > 0 a turn costs ``k_yaw |r|^3`` per second: spread thinly over time."""
+    wps = [Waypoint(0.0, 0, 0, 10.0), Waypoint(100.0, 100, 0, 10.0),
+           Waypoint(200.0, 100, 100, 10.0)]
+    plain = solved(vehicle("remus"), wps)
+    costly = solved(vehicle("remus").with_options(k_yaw=2000.0), wps)
+    assert costly.energy >= plain.energy * (1 - 1e-6)
+    rates = np.abs(np.diff(costly.attitude_knots[:, 1]) / np.diff(costly.attitude_knots[:, 0]))
+    plain_rates = np.abs(np.diff(plain.attitude_knots[:, 1]) / np.diff(plain.attitude_knots[:, 0]))
+    assert rates.max() < plain_rates.max()
+
+
+def test_tradeoff_in_a_current(vehicle):
+    from auvopt import tradeoff
+    from auvopt.verify import verify
+
+    remus = vehicle("remus")
+    env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
+    res = tradeoff(remus, START, Waypoint(None, *STOP), n=5, engine="serial", environment=env)
+    e = np.array([1.0, 0.0, 0.0])
+    earliest = 200.0 / math.sqrt(2.3**2 - 0.09)
+    assert res.earliest_arrival == pytest.approx(earliest, rel=5e-3)
+    for t, traj in zip(res.arrival_times, res.trajectories):
+        assert traj is not None
+        assert verify(remus, traj, [START, Waypoint(float(t), *STOP)], environment=env).passed
+        g = 200.0 / t * e
+        expected = 45.0 * float(np.linalg.norm(g - np.array([0, 0.3, 0]))) ** 3 * t
+        assert traj.energy == pytest.approx(expected, rel=5e-3)
+
+
+def test_fatrop_in_a_current(vehicle, solved):
+    remus = vehicle("remus")
+    env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
+    ip = solved(remus, [START, Waypoint(200.0, *STOP)], environment=env)
+    fa = solved(remus, [START, Waypoint(200.0, *STOP)], environment=env, solver="fatrop")
+    assert fa.energy == pytest.approx(ip.energy, rel=1e-5)
+
+
+def test_narrow_seamount_goes_around(vehicle, solved):
+    """Over a narrow mount IPOPT crawls (it runs out of iterations); the second guess
+    passes beside it, where the floor at 30 m depth needs ``r >= R sqrt(ln(h/7))``."""
+    from auvopt import Seamount
+
+    env = Environment(seabed=Seamount(depth=40.0, height=25.0, x0=100.0, y0=0.0,
+                                      radius=25.0), min_altitude=3.0)
+    wps = [Waypoint(0.0, 0.0, 0.0, 30.0), Waypoint(200.0, 200.0, 0.0, 30.0)]
+    traj = solved(vehicle("remus"), wps, environment=env)
+    assert "around the high ground" in traj.message
+    p = _dense_samples(traj, 50)
+    r = np.hypot(p[:, 0] - 100.0, p[:, 1])
+    deep = p[:, 2] > 25.0
+    assert np.min(r[deep]) > 25.0 * math.sqrt(math.log(25.0 / 7.0)) - 0.05
+
+
+@pytest.mark.parametrize("solver", ["fatrop", "sqp-osqp"])
+def test_other_back_ends_with_a_gridded_current(vehicle, planned, solver):
+    """IPOPT gets the spline-free derivatives; the others build with CasADi's own AD."""
+    from auvopt import RankineVortex
+
+    grid = _vortex_grid(RankineVortex(100.0, 30.0, radius=40.0, max_speed=0.5),
+                        np.linspace(-20, 220, 13), np.linspace(-100, 150, 14),
+                        np.linspace(0, 50, 3))
+    env = Environment(current=grid)
+    try:
+        traj, _ = planned(vehicle("remus"), [START, Waypoint(200.0, *STOP)],
+                          environment=env, solver=solver)
+    except auvopt.SolverError as err:  # sqp-osqp does not compete (see benchmarks)
+        assert solver == "sqp-osqp", err
+        return
+    if solver == "fatrop":
+        assert str(traj.status) in ("optimal", "acceptable")

@@ -1,0 +1,108 @@
+"""Exact, fast derivatives of an NLP whose current is a B-spline (gridded data).
+
+CasADi differentiates a spline call inside its own Hessian once per Hessian direction,
+tens of times per interval, which made a gridded current several times slower than an
+analytic one. Instead, with ``z = (m, t)`` the chord's midpoint (``m`` only for a steady
+field) and ``z0`` a frozen copy of it:
+
+- the constraints are differentiated through the first-order expansion
+  ``c(z) ~ c(z0) + J(z0) (z - z0)``: at ``z0 = z`` its Jacobian is exact;
+- the Lagrangian gets ``(z - z0)^T H (z - z0) / 2`` per interval, ``H`` the Hessian of
+  ``-lam_k^T c`` at ``z0`` (``lam_k`` the multipliers of the interval's equalities
+  ``c_k - c(z) = 0``): at ``z0 = z`` the Lagrangian's Hessian is exact.
+
+The Taylor data ``(z0, c, J)`` and ``H`` come from one value-and-gradient and one
+weighted-Hessian spline call per interval; everything else is spline-free SX.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import casadi as ca
+
+from auvopt.environment import CurrentField
+
+if TYPE_CHECKING:
+    from auvopt.nlp.transcription import Transcription
+
+__all__ = ["current_function", "spline_derivatives", "taylor_size"]
+
+
+def _nz(current: CurrentField) -> int:
+    """Arguments of the current: ``z = (m, t)``, or ``m`` for a steady field."""
+    return 4 if current.time_dependent else 3
+
+
+def taylor_size(current: CurrentField) -> int:
+    """Taylor data per interval: ``z0`` (nz), ``c`` (3), ``J`` (3 x nz)."""
+    return 4 * _nz(current) + 3
+
+
+def _taylor(current: CurrentField) -> tuple[ca.Function, ca.Function]:
+    """``z -> (z, c, vec J)`` and ``(z, lam) -> vec H``, ``H = d^2 (lam^T c) / dz^2``."""
+    nz = _nz(current)
+    zs, lam = ca.SX.sym("z", nz), ca.SX.sym("lam", 3)
+    c = current.symbolic(zs[:3], zs[3] if nz == 4 else ca.SX(0.0))
+    first = ca.Function("current_taylor", [zs],
+                        [ca.vertcat(zs, c, ca.vec(ca.jacobian(c, zs)))])
+    # the Jacobian of the gradient: measured 35 % cheaper than ca.hessian on a spline
+    weighted = ca.dot(lam, c)
+    second = ca.Function("current_hessian", [zs, lam],
+                         [ca.vec(ca.jacobian(ca.gradient(weighted, zs), zs))])
+    return first, second
+
+
+def current_function(current: CurrentField | None, coeffs: ca.SX | None
+                     ) -> Callable[[ca.SX, ca.SX], ca.SX]:
+    """The current at a point ``(q, t)``: zero, the field itself, or (Taylor data
+    ``coeffs = (z0, c0, vec J0)``) its expansion ``c0 + J0 (z - z0)``."""
+    if current is None:
+        return lambda q, t: ca.SX.zeros(3)
+    if coeffs is None:
+        return current.symbolic
+    nz = _nz(current)
+    z0, c0 = coeffs[:nz], coeffs[nz:nz + 3]
+    j0 = ca.reshape(coeffs[nz + 3:4 * nz + 3], 3, nz)
+    return lambda q, t: c0 + ca.mtimes(j0, ca.vertcat(q, t)[:nz] - z0)
+
+
+def spline_derivatives(tr: Transcription, current: CurrentField) -> dict[str, ca.Function]:
+    """``nlpsol`` options ``jac_g`` and ``hess_lag`` of ``tr`` (see module docstring)."""
+    w, p, g, f = tr.nlp["x"], tr.nlp["p"], tr.nlp["g"], tr.nlp["f"]
+    n, nz, nt = tr.structure.n_intervals, _nz(current), taylor_size(current)
+    (first, second), step = _taylor(current), tr.step_function(linearised=True)
+    coeffs = ca.SX.sym("coeffs", nt * n)
+    lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
+    z = [tr.midpoint(tr.kinematics(w[tr.x_slice(k)], w[tr.u_slice(k)], p))[:nz]
+         for k in range(n)]
+    of_w = ca.Function("current_coeffs", [w, p], [ca.vertcat(*[first(zk) for zk in z])])
+    curv = ca.Function("current_curvature", [w, p, lam_g], [ca.vertcat(
+        *[second(zk, -lam_g[tr.current_rows(k)]) for k, zk in enumerate(z)])])
+    g_lin: list[ca.SX] = []
+    hq = ca.SX.sym("curvature", nz * nz * n)
+    quad = ca.SX(0)
+    for k in range(n):
+        ck = coeffs[nt * k:nt * (k + 1)]
+        x_next, _, path_k, _ = step(w[tr.x_slice(k)], w[tr.u_slice(k)], p, ck)
+        g_lin += [w[tr.x_slice(k + 1)] - x_next, path_k]
+        dz = z[k] - ck[:nz]
+        quad += 0.5 * ca.bilin(ca.reshape(hq[nz * nz * k:nz * nz * (k + 1)], nz, nz), dz, dz)
+    g_l = ca.vertcat(*g_lin)
+    jac = ca.Function("jac_spline_free", [w, p, coeffs], [ca.jacobian(g_l, w)])
+    gamma = lam_f * f + ca.dot(lam_g, g_l) + quad
+    hess = ca.Function("hess_spline_free", [w, p, lam_f, lam_g, coeffs, hq],
+                       [ca.triu(ca.hessian(gamma, w)[0])])
+    g_fun = ca.Function("g", [w, p], [g])
+    # MX wrappers: the spline data once per call, then the spline-free graphs
+    wm, pm = ca.MX.sym("x", tr.n_w), ca.MX.sym("p", tr.n_params)
+    lfm, lgm = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+    cm = of_w(wm, pm)
+    return {
+        "jac_g": ca.Function("nlp_jac_g", [wm, pm], [g_fun(wm, pm), jac(wm, pm, cm)],
+                             ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [wm, pm, lfm, lgm],
+                                [hess(wm, pm, lfm, lgm, cm, curv(wm, pm, lgm))],
+                                ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
+    }
