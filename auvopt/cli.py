@@ -289,9 +289,9 @@ def _environment_notes(vehicle: Vehicle, args: argparse.Namespace, env: Environm
     return notes
 
 
-def _as_table(traj: Trajectory, vehicle: Vehicle) -> str:
+def _as_table(traj: Trajectory, vehicle: Vehicle, env: Environment | None) -> str:
     """Rows with speed and power, the summary, the solver line or else the message."""
-    lines = [format_rows(trajectory_rows(traj, vehicle)), traj.summary()]
+    lines = [format_rows(trajectory_rows(traj, vehicle, env)), traj.summary()]
     s = traj.solver
     if s is not None:
         lines.append(f"solver {s.solver}: {s.return_status}, {s.iterations} iterations, "
@@ -301,24 +301,25 @@ def _as_table(traj: Trajectory, vehicle: Vehicle) -> str:
     return "\n".join(lines)
 
 
-def _render(traj: Trajectory, vehicle: Vehicle, fmt: str) -> str:
+def _render(traj: Trajectory, vehicle: Vehicle, fmt: str, env: Environment | None) -> str:
     """The trajectory in the ``--format`` asked for (newline-terminated)."""
     if fmt == "json":
-        return to_json(traj, vehicle) + "\n"
+        return to_json(traj, vehicle, env) + "\n"
     if fmt == "csv":
         buffer = io.StringIO()
-        to_csv(traj, buffer, vehicle)
+        to_csv(traj, buffer, vehicle, env)
         return buffer.getvalue()
-    return _as_table(traj, vehicle) + "\n"
+    return _as_table(traj, vehicle, env) + "\n"
 
 
-def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace) -> None:
+def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace,
+                 env: Environment | None) -> None:
     """The ``--csv``, ``--json``, ``--plot`` and ``--ns3`` files; each noted on stderr."""
     if args.csv:
-        to_csv(traj, args.csv, vehicle)
+        to_csv(traj, args.csv, vehicle, env)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as stream:
-            stream.write(to_json(traj, vehicle) + "\n")
+            stream.write(to_json(traj, vehicle, env) + "\n")
     if args.plot:
         plot_xz({vehicle.name: [traj]}, args.plot)
     if args.ns3:
@@ -345,8 +346,8 @@ def _run_plan(args: argparse.Namespace) -> int:
         # the baseline records no user waypoints: keep them by time (the NLP's grid does)
         keep = [w.t for w in args.waypoint] if args.planner == "baseline" else []
         traj = thin(traj, args.thin, keep_times=[t for t in keep if t is not None])
-    _write_files(traj, vehicle, args)
-    print(_render(traj, vehicle, args.format), end="")
+    _write_files(traj, vehicle, args, env)
+    print(_render(traj, vehicle, args.format, env), end="")
     for note in notes:
         if args.format == "table":
             print(note)

@@ -7,7 +7,10 @@ only hotel power. Power is ``motion_power(vehicle, vx, vy, vz) + hotel_power``
 (SPEC section 4), so an in-place manoeuvre shows hotel power only, plus for a vehicle
 with ``k_yaw > 0`` the segment's mean yaw power (its :func:`~auvopt.energy.yaw_energy`
 over the attitude knots inside the segment, divided by its duration); ``sum of power *
-duration`` is then the trajectory's energy.
+duration`` is then the trajectory's energy. In a current (``environment=``) the power is
+that of the segment's velocity through the water, ``v - c`` with ``c`` the current at the
+segment's midpoint, and ``water_speed`` is ``|v - c|`` (in still water it equals
+``speed``).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from typing import IO
 import numpy as np
 
 from auvopt.energy import motion_power, yaw_energy
+from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
@@ -34,13 +38,13 @@ Row = dict[str, float | str]
 """One exported row, keyed by :data:`ROW_FIELDS`."""
 
 ROW_FIELDS: tuple[str, ...] = (
-    "time", "x", "y", "z", "yaw", "pitch", "speed", "power", "action",
+    "time", "x", "y", "z", "yaw", "pitch", "speed", "water_speed", "power", "action",
 )
 """Column names of :func:`trajectory_rows`, in order."""
 
 UNITS: Mapping[str, str] = {
     "time": "s", "x": "m", "y": "m", "z": "m", "yaw": "rad", "pitch": "rad",
-    "speed": "m/s", "power": "W", "action": "",
+    "speed": "m/s", "water_speed": "m/s", "power": "W", "action": "",
 }
 """SI unit of each column."""
 
@@ -88,7 +92,20 @@ def _segment_yaw_power(traj: Trajectory, vehicle: Vehicle) -> np.ndarray:
     return out
 
 
-def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
+def _water_velocities(traj: Trajectory, vel: np.ndarray, environment: Environment | None
+                      ) -> np.ndarray:
+    """Segment velocities through the water: minus the current at each segment's midpoint
+    (space and time), the model :func:`auvopt.plan` and :func:`auvopt.verify.verify` use."""
+    if environment is None or environment.current is None or len(traj.times) < 2:
+        return vel
+    pts, t = traj.points, traj.times
+    mid = environment.current.velocity(0.5 * (pts[1:] + pts[:-1]), 0.5 * (t[1:] + t[:-1]))
+    moving = np.vstack([np.diff(t)[:, None] > 0, [[False]]])
+    return np.where(moving, vel - np.vstack([mid, np.zeros((1, 3))]), vel)
+
+
+def trajectory_rows(traj: Trajectory, vehicle: Vehicle,
+                    environment: Environment | None = None) -> list[Row]:
     """One row per waypoint of a trajectory.
 
     Parameters
@@ -97,14 +114,18 @@ def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
         A planned trajectory (baseline or NLP).
     vehicle : Vehicle
         The vehicle it was planned for (its power model prices each segment).
+    environment : Environment, optional
+        The one it was planned in: with a current the power is that of the velocity
+        through the water, ``v_w = v - c(midpoint)``.
 
     Returns
     -------
     list of dict
         Keys :data:`ROW_FIELDS`: ``time`` [s], ``x``, ``y``, ``z`` [m], ``yaw``, ``pitch``
-        [rad] at the waypoint, ``speed`` [m/s] and ``power`` [W] of the segment that
-        starts there (propulsion, hotel and mean yaw power; ``0`` and ``hotel_power`` on
-        the last row), ``action`` (str).
+        [rad] at the waypoint, ``speed`` (over the ground), ``water_speed`` (through the
+        water) [m/s] and ``power`` [W] of the segment that starts there (propulsion at the
+        water velocity, hotel and mean yaw power; ``0`` and ``hotel_power`` on the last
+        row), ``action`` (str).
 
     Raises
     ------
@@ -115,15 +136,16 @@ def trajectory_rows(traj: Trajectory, vehicle: Vehicle) -> list[Row]:
     times = traj.times
     attitude = traj.attitude(times)
     vel = _segment_velocities(traj)
+    water = _water_velocities(traj, vel, environment)
     yaw = _segment_yaw_power(traj, vehicle)
     rows: list[Row] = []
     for i, (t, p, a, v) in enumerate(zip(times, traj.points, attitude, vel, strict=True)):
-        vx, vy, vz = (float(c) for c in v)
+        wx, wy, wz = (float(c) for c in water[i])
         rows.append({
             "time": float(t), "x": float(p[0]), "y": float(p[1]), "z": float(p[2]),
             "yaw": float(a[0]), "pitch": float(a[1]),
-            "speed": math.sqrt(vx * vx + vy * vy + vz * vz),
-            "power": motion_power(vehicle, vx, vy, vz) + vehicle.hotel_power + float(yaw[i]),
+            "speed": float(np.linalg.norm(v)), "water_speed": math.hypot(wx, wy, wz),
+            "power": motion_power(vehicle, wx, wy, wz) + vehicle.hotel_power + float(yaw[i]),
             "action": traj.actions[i],
         })
     return rows
@@ -159,7 +181,7 @@ def _write_csv(rows: Sequence[Row], stream: IO[str]) -> None:
 
 
 def to_csv(traj: Trajectory, path_or_file: str | os.PathLike[str] | IO[str],
-           vehicle: Vehicle) -> None:
+           vehicle: Vehicle, environment: Environment | None = None) -> None:
     """Write :func:`trajectory_rows` as CSV with a header line.
 
     Parameters
@@ -169,6 +191,8 @@ def to_csv(traj: Trajectory, path_or_file: str | os.PathLike[str] | IO[str],
         A file path (created or overwritten) or an open text stream (left open).
     vehicle : Vehicle
         The vehicle the trajectory was planned for.
+    environment : Environment, optional
+        The one it was planned in (see :func:`trajectory_rows`).
 
     Raises
     ------
@@ -177,7 +201,7 @@ def to_csv(traj: Trajectory, path_or_file: str | os.PathLike[str] | IO[str],
     OSError
         If the file cannot be written.
     """
-    rows = trajectory_rows(traj, vehicle)
+    rows = trajectory_rows(traj, vehicle, environment)
     if isinstance(path_or_file, (str, os.PathLike)):
         with Path(path_or_file).open("w", encoding="utf-8", newline="") as stream:
             _write_csv(rows, stream)
@@ -192,7 +216,7 @@ def _json_safe(value: object) -> object:
     return value
 
 
-def to_json(traj: Trajectory, vehicle: Vehicle) -> str:
+def to_json(traj: Trajectory, vehicle: Vehicle, environment: Environment | None = None) -> str:
     """The trajectory as a JSON document.
 
     Parameters
@@ -200,6 +224,8 @@ def to_json(traj: Trajectory, vehicle: Vehicle) -> str:
     traj : Trajectory
     vehicle : Vehicle
         The vehicle the trajectory was planned for.
+    environment : Environment, optional
+        The one it was planned in (see :func:`trajectory_rows`).
 
     Returns
     -------
@@ -214,7 +240,8 @@ def to_json(traj: Trajectory, vehicle: Vehicle) -> str:
     InvalidInput
         If ``traj`` was planned for another vehicle.
     """
-    rows = [{k: _json_safe(v) for k, v in row.items()} for row in trajectory_rows(traj, vehicle)]
+    rows = [{k: _json_safe(v) for k, v in row.items()}
+            for row in trajectory_rows(traj, vehicle, environment)]
     solver = None if traj.solver is None else {
         k: _json_safe(v) for k, v in dataclasses.asdict(traj.solver).items()}
     doc = {

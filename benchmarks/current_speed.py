@@ -64,6 +64,9 @@ from typing import Any
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import git_revision, jsonable, table  # the script directory, put on the path
+
 try:
     import auvopt
 except ImportError:  # running from a source checkout without installing
@@ -290,48 +293,10 @@ def ratios(records: list[Record]) -> list[dict[str, Any]]:
 
 
 # ---------------------------------------------------------------- reporting
-def table(headers: list[str], rows: list[list[Any]]) -> str:
-    cells = [[str(c) for c in row] for row in rows]
-    widths = [max(len(h), *(len(r[i]) for r in cells)) if cells else len(h)
-              for i, h in enumerate(headers)]
-    line = "  ".join(h.ljust(w) for h, w in zip(headers, widths))
-    sep = "  ".join("-" * w for w in widths)
-    body = ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in cells]
-    return "\n".join([line, sep, *body])
 
 
 def _ms(x: float) -> str:
     return "-" if not math.isfinite(x) else f"{x * 1e3:.1f}"
-
-
-def _git_revision() -> str:
-    """``git describe``-like revision of the source tree ('' outside a checkout)."""
-    import subprocess
-
-    root = Path(__file__).resolve().parent.parent
-    try:
-        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "auvopt"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return ""
-    return rev + ("+uncommitted changes in auvopt/" if dirty else "")
-
-
-def _jsonable(o: Any) -> Any:
-    """Plain JSON: NaN/inf become null, tuples lists, numpy scalars Python ones."""
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {str(k): _jsonable(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, np.generic):
-        return _jsonable(o.item())
-    if isinstance(o, (str, int, bool)) or o is None:
-        return o
-    return str(o)
 
 
 def report(records: list[Record], meta: dict[str, Any], out: Path, tag: str) -> str:
@@ -431,7 +396,7 @@ def report(records: list[Record], meta: dict[str, Any], out: Path, tag: str) -> 
                         "samples": [vars(s) for s in r.samples]} for r in records],
            "ratios": rat}
     with open(out / f"{tag}.json", "w") as fh:
-        json.dump(_jsonable(doc), fh, indent=1)
+        json.dump(jsonable(doc), fh, indent=1)
     (out / f"{tag}.txt").write_text(text)
     return text + (f"wrote {out / (tag + '.csv')}, {out / (tag + '.json')}, "
                    f"{out / (tag + '.txt')}\n")
@@ -487,7 +452,7 @@ def main(argv: list[str] | None = None) -> int:
         "elapsed_s": time.perf_counter() - t0,
         "machine": {"cpus": os.cpu_count(), "platform": platform.platform(),
                     "python": platform.python_version(), "casadi": CASADI_VERSION,
-                    "numpy": np.__version__, "auvopt_revision": _git_revision(),
+                    "numpy": np.__version__, "auvopt_revision": git_revision(),
                     "loadavg_start": list(load0), "loadavg_end": list(os.getloadavg()),
                     "note": "shared machine; absolute times are noisy, ratios are side by side"},
         "args": {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},

@@ -66,6 +66,9 @@ from typing import Any
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import git_revision, jsonable, table  # the script directory, put on the path
+
 try:
     import auvopt
 except ImportError:  # running from a source checkout without installing
@@ -523,46 +526,6 @@ def _fmt_ms(x: float) -> str:
     return "-" if not math.isfinite(x) else f"{x * 1e3:.1f}"
 
 
-def table(headers: list[str], rows: list[list[Any]]) -> str:
-    cells = [[str(c) for c in row] for row in rows]
-    widths = [max(len(h), *(len(r[i]) for r in cells)) if cells else len(h)
-              for i, h in enumerate(headers)]
-    line = "  ".join(h.ljust(w) for h, w in zip(headers, widths))
-    sep = "  ".join("-" * w for w in widths)
-    body = ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in cells]
-    return "\n".join([line, sep, *body])
-
-
-def _git_revision() -> str:
-    """``git describe``-like revision of the source tree ('' outside a checkout)."""
-    import subprocess
-
-    root = Path(__file__).resolve().parent.parent
-    try:
-        rev = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "auvopt"],
-                               capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return ""
-    return rev + ("+uncommitted changes in auvopt/" if dirty else "")
-
-
-def _jsonable(o: Any) -> Any:
-    """Plain JSON: NaN/inf become null, tuples lists, unknown objects strings."""
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {str(k): _jsonable(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_jsonable(v) for v in o]
-    if isinstance(o, (str, int, bool)) or o is None:
-        return o
-    if isinstance(o, np.generic):
-        return _jsonable(o.item())
-    return str(o)
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -606,7 +569,7 @@ def main(argv: list[str] | None = None) -> int:
 
     started = _dt.datetime.now().astimezone()
     load0 = os.getloadavg()
-    revision = _git_revision()
+    revision = git_revision()
     log(f"solve_speed: {started:%Y-%m-%d %H:%M %Z}, {os.cpu_count()} CPUs, load average "
         f"{load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, casadi {CASADI_VERSION}, "
         f"python {platform.python_version()}, auvopt {revision or '?'}")
@@ -806,10 +769,9 @@ def report(records: list[Record], extras: dict[str, Any], target: list[dict[str,
         "sqp_summary": sqp_summary(records),
     }
     with open(out / "solve_speed.json", "w") as fh:
-        json.dump(_jsonable(doc), fh, indent=1)
+        json.dump(jsonable(doc), fh, indent=1)
     print(f"wrote {out / 'solve_speed.csv'}, {out / 'solve_speed_ratios.csv'}, "
           f"{out / 'solve_speed.json'}")
-
 
 
 if __name__ == "__main__":

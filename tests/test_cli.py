@@ -383,3 +383,24 @@ def test_plan_negative_thin_tolerance_is_one_line_error(
     code = cli.main(["plan", "typhoon", "-w", "0,0,0,10", "-w", "200,100,0,10", "--thin", "-1"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "tolerance" in err[0]
+
+
+def test_export_in_a_current_prices_the_water_velocity(tmp_path: Path) -> None:
+    """In a current the rows' power is that of the velocity through the water, so
+    ``sum power * dt`` is the planned energy; ``speed`` is over the ground."""
+    from auvopt import Environment, UniformCurrent
+
+    remus = auvopt.load_vehicle("remus")
+    env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
+    wps = [auvopt.Waypoint(0.0, 0.0, 0.0, 10.0), auvopt.Waypoint(200.0, 200.0, 0.0, 10.0)]
+    traj = auvopt.plan(remus, wps, environment=env)
+    rows = trajectory_rows(traj, remus, env)
+    energy = sum(float(a["power"]) * (float(b["time"]) - float(a["time"]))
+                 for a, b in itertools.pairwise(rows))
+    assert energy == pytest.approx(traj.energy, rel=1e-9)
+    mid = rows[len(rows) // 2]
+    assert float(mid["speed"]) == pytest.approx(1.0, rel=1e-3)
+    assert float(mid["water_speed"]) == pytest.approx(math.hypot(1.0, 0.3), rel=1e-3)
+    still = trajectory_rows(traj, remus)
+    assert sum(float(a["power"]) * (float(b["time"]) - float(a["time"]))
+               for a, b in itertools.pairwise(still)) < 0.9 * traj.energy

@@ -196,6 +196,7 @@ def test_seabed_netcdf(nc_files: dict[str, str]) -> None:
     ("renamed", ["no variable 'u'", "FILE.nc:NAME=VARIABLE"]),
     ("renamed:q=uo", ["unknown name 'q'", "u, v, w, x, y, z, t"]),
     ("renamed:u", ["'u' is not NAME=VARIABLE"]),
+    ("renamed:u=uo,u=vo", ["u is given twice ('uo' and 'vo')"]),
     ("junk", ["not a readable NetCDF file"]),
 ])
 def test_bad_netcdf_current_specs(spec: str, needles: list[str], nc_files: dict[str, str]

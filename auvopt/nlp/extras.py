@@ -21,6 +21,13 @@ Seabed and zones are enforced at the chord's points ``p + f h g`` for ``f = j/(n
 ``j = 0..n`` (``n`` = ``clearance_samples``; ``j = 0`` is the node): ``z <= floor(x, y)``
 and every zone's smooth clearance ``>= 0`` (which implies the exact clearance ``>= 0``).
 The verifier samples the same fractions, so what is enforced is what is checked.
+
+In a current the objective also carries ``w_S sum_k h (r_k - r_{k-1})^2`` (the previous
+interval's yaw rate is an extra state, 0 before the start): the crab angle differs from
+the start heading, and the chord model would otherwise fly a zigzag of the node yaws at
+no cost (see :data:`YAW_SMOOTHING`).
+
+Yaw power ``k_yaw |r|^3`` [W] is added to the kind's power where ``k_yaw > 0``.
 """
 
 from __future__ import annotations

@@ -26,6 +26,7 @@ from auvopt.nlp.guess_env import Guess
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.models import model_for
 from auvopt.nlp.problem import Objective, PlanOptions, parse_objective
+from auvopt.nlp.reach import check_reachable
 from auvopt.nlp.result import to_trajectory
 from auvopt.nlp.solvers import SolveResult, build_solver, solve
 from auvopt.nlp.transcription import Structure, Transcription
@@ -108,6 +109,8 @@ class Planner:
                 "objective 'energy' with a free final time needs hotel power > 0 (else the "
                 "energy falls without bound as the arrival moves later); give the last "
                 "waypoint a time or use objective='weighted' with a time_price")
+        fixed = [w.t is not None for w in wps[:-1]] + [wps[-1].t is not None and not free_last]
+        check_reachable(vehicle, wps, fixed, env)
         plan_b = baseline_for(vehicle, wps, free_last, env)
         phases = phases_of(vehicle, plan_b, opts.yoyos)
         counts = split_intervals(phases, opts.grid)
@@ -392,8 +395,13 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
     Raises
     ------
     InvalidInput
-        Malformed waypoints or options (unknown names list the known ones).
+        Malformed waypoints, options (unknown names list the known ones) or environment.
     InfeasibleMission
-        No trajectory found and the baseline cannot satisfy the mission either.
+        Infeasibility shown: an arrival before the time-optimal trajectory's earliest, a
+        least-energy trajectory above the battery, a waypoint below the seabed's floor
+        (``limit="seabed"``) or inside a no-go zone (``limit="no_go_zone"``).
+    SolverError
+        Every initial guess failed and the rule-based plan cannot stand in; the message
+        names what it breaks and what was tried.
     """
     return default_planner().plan(vehicle, waypoints, objective, environment, **options)

@@ -25,7 +25,7 @@ from auvopt.nlp.extras import extras_for
 from auvopt.nlp.guess import baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.models import model_for
-from auvopt.nlp.planner import Planner, PlanWarning, _status_of, finish
+from auvopt.nlp.planner import NEAR_SIDE, Planner, PlanWarning, _status_of, finish
 from auvopt.nlp.problem import Objective, PlanOptions
 from auvopt.nlp.solvers import SolveResult, solve
 from auvopt.nlp.transcription import Structure, Transcription
@@ -126,6 +126,8 @@ def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, 
         warnings.simplefilter("ignore", PlanWarning)  # the point's status says it
         traj = finish(vehicle, wps, plan_b, tr, inst, res)
     nxt = _Previous(structure, inst, res) if _status_of(res) is not None else prev
+    if environment is not None and environment.zones and traj.planner == "nlp":
+        traj = replace(traj, message=f"{traj.message}; {NEAR_SIDE}")
     point = SweepPoint(T, traj.status.value, traj.energy, base_e, traj, iters, secs, used_warm,
                        traj.message)
     return point, nxt

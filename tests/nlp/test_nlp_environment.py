@@ -314,3 +314,41 @@ def test_other_back_ends_with_a_gridded_current(vehicle, planned, solver):
         return
     if solver == "fatrop":
         assert str(traj.status) in ("optimal", "acceptable")
+
+
+def test_tradeoff_around_a_zone_says_it_is_a_local_optimum(vehicle):
+    from auvopt import Cylinder, tradeoff
+    from auvopt.verify import verify
+
+    remus = vehicle("remus")
+    zone = Cylinder(100.0, 5.0, radius=20.0, margin=2.0, name="wreck")
+    env = Environment(zones=(zone,))
+    res = tradeoff(remus, START, Waypoint(None, *STOP), [150.0, 250.0], engine="serial",
+                   environment=env)
+    for t, traj, msg in zip(res.arrival_times, res.trajectories, res.messages):
+        assert traj is not None and traj.planner == "nlp"
+        assert "no-go zones: a local optimum" in msg
+        assert verify(remus, traj, [START, Waypoint(float(t), *STOP)], environment=env).passed
+
+
+@pytest.mark.parametrize(("c", "objective", "limit"), [
+    ((0.0, 3.0, 0.0), "energy", "max_speed"),      # mean water speed above 2.3 m/s
+    ((-3.0, 0.0, 0.0), "time", "max_speed"),       # faster than the vehicle, against it
+    ((0.0, 0.5, 0.0), "energy", None),             # feasible
+    ((3.0, 1.0, 0.0), "time", None),               # faster, but it sets towards the stop
+])
+def test_uniform_current_reachability(vehicle, c, objective, limit):
+    """``|D/T - c| > v_max`` at a fixed arrival, or a current at least as fast as the
+    vehicle setting away from the leg with a free one, is infeasible before any solve."""
+    from auvopt import InfeasibleMission, plan
+
+    env = Environment(current=UniformCurrent(*c))
+    stop = Waypoint(200.0 if objective == "energy" else None, *STOP)
+    if limit is None:
+        traj = plan(vehicle("remus"), [START, stop], objective, environment=env)
+        assert str(traj.status) in ("optimal", "acceptable")
+        return
+    with pytest.raises(InfeasibleMission) as err:
+        plan(vehicle("remus"), [START, stop], objective, environment=env)
+    assert err.value.limit == limit and err.value.bound == pytest.approx(2.3)
+    assert "2.3 m/s" in str(err.value)
