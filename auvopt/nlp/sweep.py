@@ -86,9 +86,12 @@ def _stretched(prev: _Previous, tr: Transcription, inst: Instance
         if e:
             w[tr.control_index[:, j]] *= ratio**e
     m = prev.structure.model
-    if prev.structure.extras.accel:  # node speeds ~ 1/T, accelerations ~ 1/T^2
+    ex = prev.structure.extras
+    if ex.accel:  # node speeds ~ 1/T, accelerations ~ 1/T^2
         w[tr.node_index[:, 5 + m.n_att]] *= ratio
         w[tr.control_index[:, m.n_u + 1]] *= ratio**2
+    if ex.smooth_yaw:  # the previous interval's yaw rate ~ 1/T
+        w[tr.node_index[:, 5 + m.n_att + int(ex.accel)]] *= ratio
     w = np.clip(w, inst.bounds.lbx, inst.bounds.ubx)
     obj_ratio = prev.inst.objective_scale / inst.objective_scale
     return w, prev.res.lam_x * obj_ratio, prev.res.lam_g * obj_ratio

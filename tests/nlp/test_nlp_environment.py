@@ -352,3 +352,28 @@ def test_uniform_current_reachability(vehicle, c, objective, limit):
         plan(vehicle("remus"), [START, stop], objective, environment=env)
     assert err.value.limit == limit and err.value.bound == pytest.approx(2.3)
     assert "2.3 m/s" in str(err.value)
+
+
+def test_depth_dependent_current_is_used(vehicle, solved):
+    """A current growing with depth (``c = c0 + z dc/dz``) helps along the track: the
+    optimum dives into it, so it costs less than the constant-depth crab
+    ``k |g - c(z)|^3 T``; the same field as a depth profile (cubic spline through linear
+    data reproduces it exactly) gives the same optimum."""
+    from auvopt import DepthProfileCurrent, ShearCurrent
+
+    z = 10.0
+    depths = [0.0, 5.0, 10.0, 20.0, 40.0, 100.0]
+    shear = ShearCurrent(0.1, -0.05, dudz=0.02, dvdz=0.01)
+    profile = DepthProfileCurrent(depths, [0.1 + 0.02 * d for d in depths],
+                                  [-0.05 + 0.01 * d for d in depths])
+    probe = np.array([[50.0, 0.0, d] for d in (3.0, 17.0, 33.0)])
+    np.testing.assert_allclose(profile.velocity(probe), shear.velocity(probe), atol=1e-12)
+    T = 200.0
+    runs = [solved(vehicle("remus"), [START, Waypoint(T, *STOP)],
+                   environment=Environment(current=f)) for f in (shear, profile)]
+    g = (np.array(STOP) - np.array(START.position)) / T
+    c_z = np.array([0.1 + 0.02 * z, -0.05 + 0.01 * z, 0.0])
+    crab = 45.0 * float(np.linalg.norm(g - c_z)) ** 3 * T
+    assert runs[0].energy < 0.8 * crab
+    assert runs[0].points[:, 2].max() > z + 10.0
+    assert runs[1].energy == pytest.approx(runs[0].energy, rel=1e-4)
