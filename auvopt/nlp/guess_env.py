@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 from auvopt.environment import Environment
 from auvopt.environment.zones import Cylinder, Sphere
 
-__all__ = ["STRAIGHT", "Guess", "clear_path", "follow_path_yaw", "midpoint_current"]
+__all__ = ["STRAIGHT", "Guess", "clear_path", "crab_yaw", "follow_path_yaw", "midpoint_current"]
 
 FloatArray = NDArray[np.float64]
 DETOUR = 1.2    # detour radius / zone outer radius
@@ -134,6 +134,22 @@ def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[in
         if mount is not None:
             out[inner] = _detour(mount, out[inner], out[first], out[last], 0)
         out[inner] = _lift(env, out[inner], margin)
+    return out
+
+
+def crab_yaw(pos: FloatArray, current: FloatArray, h: FloatArray, yaw: FloatArray
+             ) -> FloatArray:
+    """Node yaws along the guess's velocity through the water (chord ``k``'s for node
+    ``k``, the last chord's for the last node), unwrapped near ``yaw``; the start yaw,
+    and nodes of chords without horizontal water motion, keep ``yaw``."""
+    water = np.diff(pos, axis=0) / h[:, None] - current
+    heading = np.arctan2(water[:, 1], water[:, 0])
+    moving = np.hypot(water[:, 0], water[:, 1]) > 1e-9
+    node_heading = np.append(heading, heading[-1])
+    node_moving = np.append(moving, moving[-1])
+    node_moving[0] = False
+    step = np.mod(node_heading - yaw + math.pi, 2 * math.pi) - math.pi
+    out: FloatArray = np.where(node_moving, yaw + step, yaw)
     return out
 
 

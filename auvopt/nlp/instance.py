@@ -15,7 +15,14 @@ from numpy.typing import NDArray
 
 from auvopt.nlp.extras import SURGE_INDEX, YAW_INDEX, YAW_SMOOTHING
 from auvopt.nlp.guess import BaselinePlan, Phase
-from auvopt.nlp.guess_env import STRAIGHT, Guess, clear_path, follow_path_yaw, midpoint_current
+from auvopt.nlp.guess_env import (
+    STRAIGHT,
+    Guess,
+    clear_path,
+    crab_yaw,
+    follow_path_yaw,
+    midpoint_current,
+)
 from auvopt.nlp.problem import Objective
 from auvopt.nlp.solvers import Bounds
 from auvopt.nlp.transcription import Transcription
@@ -152,6 +159,13 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     h = np.diff(tm)
     sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
     cur = midpoint_current(ex.environment, pos + origin, tm)
+    if ex.environment is not None and ex.environment.current is not None \
+            and ex.environment.current.is_uniform:
+        # head into a uniform current (the crab angle): 13 iterations instead of 25 on
+        # the benchmark's leg; in a vortex the same guess cost more iterations and once
+        # a worse local optimum, so varying fields keep the baseline's heading
+        att = att.copy()
+        att[:, 0] = crab_yaw(pos, cur, h, att[:, 0])
     u = _controls(vehicle, pos, att, h, sign, cur)
     e_ref = max(base.energy, 1e-9)
     w_e, w_t, scale = _objective_weights(objective, time_price, e_ref, base.duration)
