@@ -377,3 +377,14 @@ def test_depth_dependent_current_is_used(vehicle, solved):
     assert runs[0].energy < 0.8 * crab
     assert runs[0].points[:, 2].max() > z + 10.0
     assert runs[1].energy == pytest.approx(runs[0].energy, rel=1e-4)
+
+
+def test_paper_remus_in_a_cross_current_leaves_the_baseline_heading(vehicle, solved):
+    """From the baseline's heading IPOPT stopped at a verified local optimum of 623.3 J;
+    the crab-angle guess of a uniform current reaches 534.9 J (measured 2026-12-14)."""
+    from auvopt.paper import paper_scenario
+
+    remus = vehicle("remus")
+    env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
+    traj = solved(remus, paper_scenario(remus), environment=env)
+    assert traj.energy <= 534.9 * (1 + 1e-3)
