@@ -10,7 +10,7 @@ from __future__ import annotations
 import threading
 import warnings
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -126,7 +126,8 @@ class Planner:
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
         env = check_environment(environment)
-        tries = _alternatives(vehicle, env, opts)
+        tries = _alternatives(vehicle, env, opts, lambda: self._hits_floor(
+            vehicle, waypoints, obj, opts, env))
         failures: list[str] = []
         for label, alt_opts, guess in tries[:-1]:
             with warnings.catch_warnings():  # a failed try with another to come is no result
@@ -148,6 +149,16 @@ class Planner:
             raise SolverError(f"{err}; before that: " + "; ".join(failures),
                               baseline_breaks=err.baseline_breaks) from err
         return _noted(out, env, guess, failures, label)
+
+    def _hits_floor(self, vehicle: Vehicle, waypoints: Sequence[Waypoint], obj: Objective,
+                    opts: PlanOptions, env: Environment | None) -> bool:
+        """Whether the baseline's path (the first guess) goes below the seabed's floor."""
+        if env is None or env.seabed is None:
+            return False
+        base = self.prepare(vehicle, waypoints, obj, opts, env)[1].trajectory
+        t = np.linspace(base.start_time, base.end_time, 50 * len(base.times))
+        p = base.positions(np.union1d(t, base.times))
+        return bool(np.any(p[:, 2] > np.asarray(env.floor(p[:, :2]), dtype=float)))
 
     def _attempt(self, vehicle: Vehicle, waypoints: Sequence[Waypoint], obj: Objective,
                  opts: PlanOptions, env: Environment | None, guess: Guess) -> Trajectory:
@@ -176,19 +187,20 @@ def _noted(out: Trajectory, env: Environment | None, guess: Guess, failures: lis
     return replace(out, message="; ".join([out.message, *notes])) if notes else out
 
 
-def _alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions
-                  ) -> list[tuple[str, PlanOptions, Guess]]:
+def _alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions,
+                  hits_floor: Callable[[], bool]) -> list[tuple[str, PlanOptions, Guess]]:
     """The guesses to try in turn: ``(label, options, guess)``.
 
     After the baseline's own guess (over high ground, each zone on the nearer side): the
     far side of every zone; around high ground; for a glider in a current one dive and
     climb per leg (``yoyos=1``: holding a course against a current needs a glider to keep
-    gliding, deeper than the baseline's single dive).
+    gliding, deeper than the baseline's single dive). ``hits_floor()`` says whether the
+    baseline's path meets the seabed (else going around it is the same guess).
     """
     tries = [(FIRST, opts, Guess())]
     if env is not None and env.zones:
         tries.append(("the far-side detour around every no-go zone", opts, Guess(1)))
-    if env is not None and env.seabed is not None:
+    if env is not None and env.seabed is not None and hits_floor():
         tries.append(("a detour around the high ground", opts, Guess(seabed_around=True)))
     if (env is not None and env.current is not None and vehicle.kind is Kind.GLIDER
             and opts.yoyos is None):
