@@ -388,3 +388,17 @@ def test_paper_remus_in_a_cross_current_leaves_the_baseline_heading(vehicle, sol
     env = Environment(current=UniformCurrent(0.0, 0.3, 0.0))
     traj = solved(remus, paper_scenario(remus), environment=env)
     assert traj.energy <= 534.9 * (1 + 1e-3)
+
+
+@pytest.mark.xfail(strict=True, raises=auvopt.SolverError, reason=(
+    "SeaGlider (0,0,0)@0 -> (100,0,40)@2000 in DoubleGyre(A=0.05, Lx=200, Ly=100, "
+    "omega=0.01) over a flat 50 m seabed: every guess (the baseline's single dive, yoyos=1) "
+    "ends at Maximum_Iterations_Exceeded and plan() raises SolverError; the currents "
+    "(<= 0.16 m/s) are well under the glider's 0.5 m/s, so a plan should exist"))
+def test_glider_in_a_double_gyre(vehicle):
+    from auvopt import DoubleGyre, FlatSeabed, plan
+
+    env = Environment(current=DoubleGyre(A=0.05, Lx=200.0, Ly=100.0, omega=0.01),
+                      seabed=FlatSeabed(50.0), min_altitude=2.0)
+    plan(vehicle("seaglider"), [Waypoint(0.0, 0, 0, 0), Waypoint(2000.0, 100, 0, 40)],
+         environment=env)
