@@ -106,9 +106,9 @@ def _objective_weights(objective: Objective, time_price: float, e_ref: float,
     return 1.0, time_price, e_ref + time_price * t_ref
 
 
-def _guess_path(tr: Transcription, vehicle: Vehicle, plan: BaselinePlan,
-                phases: Sequence[Phase], tb: FloatArray, origin: FloatArray, L: float,
-                guess: Guess) -> tuple[FloatArray, FloatArray]:
+def _guess_path(tr: Transcription, plan: BaselinePlan, phases: Sequence[Phase],
+                tb: FloatArray, origin: FloatArray, L: float, guess: Guess
+                ) -> tuple[FloatArray, FloatArray]:
     """Guess positions (relative to ``origin``) and attitude at the nodes: the baseline's,
     moved clear of the seabed and zones (:mod:`auvopt.nlp.guess_env`)."""
     s, m = tr.structure, tr.structure.model
@@ -155,7 +155,7 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     t0 = float(tm[0])
     T = max(1.0, float(tm[-1] - t0))
     base = plan.trajectory
-    pos, att = _guess_path(tr, vehicle, plan, phases, tb, origin, L, guess)
+    pos, att = _guess_path(tr, plan, phases, tb, origin, L, guess)
     h = np.diff(tm)
     sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
     cur = midpoint_current(ex.environment, pos + origin, tm)

@@ -21,10 +21,7 @@ import numpy as np
 
 from auvopt.environment import Environment
 from auvopt.errors import AuvoptError, InfeasibleMission
-from auvopt.nlp.extras import extras_for
-from auvopt.nlp.guess import baseline_for, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
-from auvopt.nlp.models import model_for
 from auvopt.nlp.planner import NEAR_SIDE, Planner, PlanWarning, _status_of, finish
 from auvopt.nlp.problem import Objective, PlanOptions
 from auvopt.nlp.solvers import SolveResult, solve
@@ -100,11 +97,9 @@ def _stretched(prev: _Previous, tr: Transcription, inst: Instance
 def _point(planner: Planner, vehicle: Vehicle, start: Waypoint, stop: Waypoint, T: float,
            opts: PlanOptions, warm: bool, warm_solver: str, prev: _Previous | None,
            environment: Environment | None = None) -> tuple[SweepPoint, _Previous | None]:
-    wps = [start, stop.at(float(start.t) + T)]  # type: ignore[arg-type]
-    plan_b = baseline_for(vehicle, wps, False, environment)
-    phases = phases_of(vehicle, plan_b, opts.yoyos)
-    structure = Structure(model_for(vehicle), tuple(split_intervals(phases, opts.grid)),
-                          extras_for(vehicle, environment, opts.clearance_samples))
+    wps, plan_b, structure, phases = planner.prepare(
+        vehicle, [start, stop.at(float(start.t) + T)],  # type: ignore[arg-type]
+        Objective.ENERGY, opts, environment)
     if prev is not None and len(prev.structure.phase_intervals) == len(phases):
         structure = prev.structure  # keep one NLP along the sweep
     tr = planner.built(structure).transcription
