@@ -30,17 +30,11 @@ from auvopt.environment import (
 )
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Status, Trajectory, make_attitude_knots
-from auvopt.vehicle import HoverParams, Kind, TorpedoParams, Vehicle
+from auvopt.vehicle import HoverParams, Vehicle
 from auvopt.verify import VerificationReport, verify
 from auvopt.waypoint import Waypoint
 
-# SPEC section 3 values (as in tests/test_verify.py)
-TYPHOON = Vehicle(name="Typhoon", kind=Kind.HOVER, max_depth=300.0, cruise_speed=1.5,
-                  max_speed=2.5, max_yaw_rate=0.3,
-                  model=HoverParams(max_heave_speed=0.26, k_heave=1200.0, k_surge=110.0))
-REMUS = Vehicle(name="Remus", kind=Kind.TORPEDO, max_depth=100.0, cruise_speed=2.3,
-                max_speed=2.3, max_yaw_rate=0.3,
-                model=TorpedoParams(max_pitch=1.05, max_pitch_rate=0.3, k_surge=45.0))
+from .test_verify import REMUS, TYPHOON  # SPEC section 3 values
 
 Row = tuple[float, float, float, float]  # t, x, y, z
 Knot = tuple[float, float, float]  # t, psi, theta

@@ -48,6 +48,10 @@ class _Built:
     solvers: dict[tuple[str, bool], ca.Function]
 
 
+#: what :meth:`Planner.prepare` returns: waypoints, baseline, NLP structure, phases
+_Prepared = tuple[list[Waypoint], BaselinePlan, Structure, list[Phase]]
+
+
 class Planner:
     """A reusable optimisation planner holding a cache of built NLPs.
 
@@ -126,14 +130,20 @@ class Planner:
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
         env = check_environment(environment)
-        tries = _alternatives(vehicle, env, opts, lambda: self._hits_floor(
-            vehicle, waypoints, obj, opts, env))
+        prepared: dict[PlanOptions, _Prepared] = {}  # the baseline once per option set
+
+        def prep(o: PlanOptions) -> _Prepared:
+            if o not in prepared:
+                prepared[o] = self.prepare(vehicle, waypoints, obj, o, env)
+            return prepared[o]
+
+        tries = _alternatives(vehicle, env, opts, lambda: _hits_floor(env, prep(opts)[1]))
         failures: list[str] = []
         for label, alt_opts, guess in tries[:-1]:
             with warnings.catch_warnings():  # a failed try with another to come is no result
                 warnings.simplefilter("ignore", PlanWarning)
                 try:
-                    out = self._attempt(vehicle, waypoints, obj, alt_opts, env, guess)
+                    out = self._attempt(vehicle, prep(alt_opts), obj, alt_opts, guess)
                 except SolverError as err:
                     failures.append(f"{label} failed: {err}")
                     continue
@@ -142,7 +152,7 @@ class Planner:
             failures.append(f"{label} failed: {out.message}")
         label, alt_opts, guess = tries[-1]
         try:
-            out = self._attempt(vehicle, waypoints, obj, alt_opts, env, guess)
+            out = self._attempt(vehicle, prep(alt_opts), obj, alt_opts, guess)
         except SolverError as err:
             if not failures:
                 raise
@@ -150,26 +160,26 @@ class Planner:
                               baseline_breaks=err.baseline_breaks) from err
         return _noted(out, env, guess, failures, label)
 
-    def _hits_floor(self, vehicle: Vehicle, waypoints: Sequence[Waypoint], obj: Objective,
-                    opts: PlanOptions, env: Environment | None) -> bool:
-        """Whether the baseline's path (the first guess) goes below the seabed's floor."""
-        if env is None or env.seabed is None:
-            return False
-        base = self.prepare(vehicle, waypoints, obj, opts, env)[1].trajectory
-        t = np.linspace(base.start_time, base.end_time, 50 * len(base.times))
-        p = base.positions(np.union1d(t, base.times))
-        return bool(np.any(p[:, 2] > np.asarray(env.floor(p[:, :2]), dtype=float)))
-
-    def _attempt(self, vehicle: Vehicle, waypoints: Sequence[Waypoint], obj: Objective,
-                 opts: PlanOptions, env: Environment | None, guess: Guess) -> Trajectory:
+    def _attempt(self, vehicle: Vehicle, prepared: _Prepared, obj: Objective,
+                 opts: PlanOptions, guess: Guess) -> Trajectory:
         """One solve from one initial guess, verified, or the baseline fallback."""
-        wps, plan_b, structure, phases = self.prepare(vehicle, waypoints, obj, opts, env)
+        wps, plan_b, structure, phases = prepared
         tr0 = self.built(structure).transcription
         inst = make_instance(tr0, vehicle, wps, plan_b, phases, obj, opts.time_price, guess)
         equality = list(np.asarray(inst.bounds.lbg == inst.bounds.ubg))
         tr, solver = self.solver(structure, opts, False, equality)
         res = _guarded_solve(solver, opts.solver, inst)
         return finish(vehicle, wps, plan_b, tr, inst, res)
+
+
+def _hits_floor(env: Environment | None, plan_b: BaselinePlan) -> bool:
+    """Whether the baseline's path (the first guess) goes below the seabed's floor."""
+    if env is None or env.seabed is None:
+        return False
+    base = plan_b.trajectory
+    t = np.linspace(base.start_time, base.end_time, 50 * len(base.times))
+    p = base.positions(np.union1d(t, base.times))
+    return bool(np.any(p[:, 2] > np.asarray(env.floor(p[:, :2]), dtype=float)))
 
 
 #: the note a result planned around no-go zones carries: avoidance is non-convex
