@@ -180,8 +180,9 @@ def _check_glider(vehicle: Vehicle, model: GliderParams, seg: Segments,
     out += flag("max_pitch", seg.moving & (theta > model.max_pitch + tol.angle), theta,
                 model.max_pitch, seg.t0, lambda i: f"glide angle too steep, {where(i)}")
     buoy, stalled = glider_buoyancy(model, seg, tol)
-    out += flag("stall", stalled, seg.speed, math.nan, seg.t0,
-                lambda i: f"no steady glide at V = {seg.speed[i]:.9g} m/s, "
+    speed = seg.speed  # once: a property computed anew on every access
+    out += flag("stall", stalled, speed, math.nan, seg.t0,
+                lambda i: f"no steady glide at V = {speed[i]:.9g} m/s, "
                            f"theta = {theta[i]:.9g} rad ({where(i)})")
     big = seg.moving & ~stalled & (buoy > model.max_buoyancy * (1.0 + tol.buoyancy_rtol))
     out += flag("max_buoyancy", big, buoy, model.max_buoyancy, seg.t0, where)
@@ -275,8 +276,9 @@ def check_turn_radius(model: TorpedoParams, traj: Trajectory, seg: Segments, tol
     # an interval strictly between breakpoints lies inside one knot interval with dt > 0
     rate = np.where(inside, dyaw[kc] / np.where(dkt[kc] > 0.0, dkt[kc], 1.0), 0.0)
     j = segment_of(times, mid)
-    limit = seg.speed[j] / model.min_turn_radius
+    speed = seg.speed[j]
+    limit = speed / model.min_turn_radius
     bad = rate * length > limit * length * (1 + tol.rate_rtol) + tol.angle
     return flag("min_turn_radius", bad, rate, limit, bp[:-1],
-                lambda i: f"turn radius {seg.speed[j[i]] / max(rate[i], 1e-300):.6g} m "
+                lambda i: f"turn radius {speed[i] / max(rate[i], 1e-300):.6g} m "
                            f"< {model.min_turn_radius:.6g} m, {bp[i]:.9g} s to {bp[i + 1]:.9g} s")
