@@ -11,6 +11,7 @@ from auvopt.environment import Environment, check_environment
 from auvopt.errors import InvalidInput
 from auvopt.nlp.guess_env import midpoint_current
 from auvopt.trajectory import Trajectory
+from auvopt.verify import DEFAULT_TOLERANCES
 from auvopt.vehicle import Kind, TorpedoParams, Vehicle
 from auvopt.waypoint import Waypoint, finite_number
 
@@ -63,24 +64,27 @@ class VehicleState:
     def check(self, vehicle: Vehicle) -> None:
         """Reject a state outside the vehicle's envelope.
 
-        Enforced: ``0 <= z <= max_depth``, ``speed <= max_speed`` and, for a torpedo,
-        ``|pitch| <= max_pitch``.
+        Enforced within the verifier's default tolerances (``auvopt.verify.Tolerances``:
+        a state that a verified plan passes through is accepted):
+        ``-depth <= z <= max_depth + depth``, ``speed <= max_speed (1 + speed_rtol)`` and,
+        for a torpedo, ``|pitch| <= max_pitch + angle``.
 
         Raises
         ------
         InvalidInput
             Naming the offending value and the limit.
         """
-        if self.z < 0.0:
+        tol = DEFAULT_TOLERANCES
+        if self.z < -tol.depth:
             raise InvalidInput(f"state depth z={self.z:g} m is above the sea surface (z >= 0)")
-        if self.z > vehicle.max_depth:
+        if self.z > vehicle.max_depth + tol.depth:
             raise InvalidInput(f"state depth z={self.z:g} m exceeds {vehicle.name}'s "
                                f"max_depth {vehicle.max_depth:g} m")
-        if self.speed > vehicle.max_speed * (1 + 1e-9):
-            raise InvalidInput(f"state speed {self.speed:g} m/s exceeds {vehicle.name}'s "
+        if self.speed > vehicle.max_speed * (1 + tol.speed_rtol):
+            raise InvalidInput(f"state speed {self.speed:.9g} m/s exceeds {vehicle.name}'s "
                                f"max_speed {vehicle.max_speed:g} m/s")
         model = vehicle.model
-        if isinstance(model, TorpedoParams) and abs(self.pitch) > model.max_pitch * (1 + 1e-9):
+        if isinstance(model, TorpedoParams) and abs(self.pitch) > model.max_pitch + tol.angle:
             raise InvalidInput(f"state pitch {self.pitch:g} rad exceeds {vehicle.name}'s "
                                f"max_pitch {model.max_pitch:g} rad")
 
