@@ -80,7 +80,8 @@ class SolveResult:
                    solver=solver)
 
 
-def _ipopt_options(max_iter: int, tol: float, warm: bool) -> dict[str, Any]:
+def _ipopt_options(max_iter: int, tol: float, warm: bool,
+                   mu_strategy: str = "monotone") -> dict[str, Any]:
     opts: dict[str, Any] = {
         "print_time": False,
         "ipopt.print_level": 0,
@@ -92,7 +93,9 @@ def _ipopt_options(max_iter: int, tol: float, warm: bool) -> dict[str, Any]:
         "ipopt.hessian_approximation": "exact",
         "ipopt.linear_solver": "mumps",
     }
-    if warm:  # re-solve from a neighbouring solution (docs/models.md §8: these paid off)
+    if not warm:  # the kind's rule (docs/models.md §8); a warm start keeps mu near 0
+        opts["ipopt.mu_strategy"] = mu_strategy
+    else:  # re-solve from a neighbouring solution (docs/models.md §8: these paid off)
         opts.update({
             "ipopt.warm_start_init_point": "yes",
             "ipopt.mu_init": 1e-9,
@@ -157,7 +160,8 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
                                      _fatrop_options(max_iter, tol, equality)), name, None)
     if name == "ipopt":
         stop = StopAt(tr.n_w, ng, tr.n_params)
-        opts = {**_ipopt_options(max_iter, tol, warm), **tr.derivatives}
+        opts = {**_ipopt_options(max_iter, tol, warm, tr.structure.model.mu_strategy),
+                **tr.derivatives}
         return BuiltSolver(ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp,
                                      {**opts, "iteration_callback": stop}), name, stop)
     if name == "sqp-osqp":
