@@ -7,13 +7,12 @@ offending value and the limit it breaks.
 from __future__ import annotations
 
 import hashlib
-import math
-import numbers
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from auvopt.errors import InvalidInput
+from auvopt.waypoint import finite_number as finite  # the waypoints' check, same messages
 
 __all__ = [
     "as_axis",
@@ -29,16 +28,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-def finite(name: str, value: object) -> float:
-    """``value`` as a finite float; InvalidInput for bools, non-numbers, NaN and inf."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise InvalidInput(f"{name} must be a real number, got {value!r}")
-    out = float(value)
-    if not math.isfinite(out):
-        raise InvalidInput(f"{name} must be finite, got {out}")
-    return out
 
 
 def optional_finite(name: str, value: object) -> float | None:
