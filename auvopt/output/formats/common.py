@@ -22,8 +22,8 @@ from auvopt.output.document import number
 from auvopt.output.thinning import thin
 from auvopt.trajectory import Trajectory
 
-__all__ = ["MAX_SAMPLES", "Origin", "Start", "Track", "iso_time", "need_origin",
-           "start_epoch", "stays", "summary", "track"]
+__all__ = ["MAX_SAMPLES", "Origin", "Start", "Track", "geo_positions", "iso_time",
+           "map_inputs", "need_origin", "start_epoch", "stays", "summary", "track"]
 
 FloatArray = NDArray[np.float64]
 Origin = GeoFrame | tuple[float, float]
@@ -165,3 +165,26 @@ def summary(traj: Trajectory) -> dict[str, Any]:
     """Vehicle, planner, status, energy [J] and duration [s] as plain values."""
     return {"vehicle": traj.vehicle, "planner": traj.planner, "status": str(traj.status),
             "energy_J": number(traj.energy), "duration_s": number(traj.duration)}
+
+
+def geo_positions(frame: GeoFrame, points: FloatArray) -> list[tuple[float, float, float]]:
+    """``(lon, lat, -depth)`` [deg, deg, m] of plane points (n, 3), longitude first as the
+    map formats write them."""
+    lat, lon = frame.to_geo(points[:, 0], points[:, 1])
+    return [(float(lo), float(la), 0.0 - float(z)) for la, lo, z in zip(lat, lon, points[:, 2])]
+
+
+def map_inputs(traj: Trajectory, origin: Origin | None, fmt: str, *, dt: float | None,
+               tolerance: float | None, start: Start | None
+               ) -> tuple[GeoFrame, datetime | None, Track, dict[str, Any]]:
+    """What a map format with times draws: the origin, the start epoch, the samples and the
+    :func:`summary`, checked in that order (so the first bad option is the one reported).
+
+    Raises
+    ------
+    InvalidInput
+        As :func:`need_origin`, :func:`start_epoch` and :func:`track`.
+    """
+    frame = need_origin(origin, fmt)
+    epoch = start_epoch(start)
+    return frame, epoch, track(traj, dt=dt, tolerance=tolerance), summary(traj)

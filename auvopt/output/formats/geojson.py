@@ -17,15 +17,7 @@ from datetime import datetime
 from typing import Any
 
 from auvopt.environment.geo import GeoFrame
-from auvopt.output.formats.common import (
-    Origin,
-    Start,
-    iso_time,
-    need_origin,
-    start_epoch,
-    summary,
-    track,
-)
+from auvopt.output.formats.common import Origin, Start, geo_positions, iso_time, map_inputs
 from auvopt.trajectory import Trajectory
 
 __all__ = ["geojson_document", "to_geojson"]
@@ -33,8 +25,7 @@ __all__ = ["geojson_document", "to_geojson"]
 
 def _positions(frame: GeoFrame, points: Any) -> list[list[float]]:
     """``[lon, lat, -depth]`` of plane points (n, 3)."""
-    lat, lon = frame.to_geo(points[:, 0], points[:, 1])
-    return [[float(lo), float(la), 0.0 - float(z)] for la, lo, z in zip(lat, lon, points[:, 2])]
+    return [list(p) for p in geo_positions(frame, points)]
 
 
 def _marks(traj: Trajectory, frame: GeoFrame, epoch: datetime | None) -> list[dict[str, Any]]:
@@ -56,10 +47,8 @@ def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | Non
                      tolerance: float | None = None, start: Start | None = None
                      ) -> dict[str, Any]:
     """The GeoJSON FeatureCollection as a dict (see :func:`to_geojson`)."""
-    frame = need_origin(origin, "GeoJSON")
-    epoch = start_epoch(start)
-    samples = track(traj, dt=dt, tolerance=tolerance)
-    info = summary(traj)
+    frame, epoch, samples, info = map_inputs(traj, origin, "GeoJSON", dt=dt,
+                                             tolerance=tolerance, start=start)
     line = {**info, "name": "track", "times_s": [float(t) for t in samples.times]}
     if epoch is not None:
         line["start"] = iso_time(epoch, samples.times[0])

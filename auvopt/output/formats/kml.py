@@ -22,15 +22,7 @@ from datetime import datetime
 from typing import Any
 
 from auvopt.environment.geo import GeoFrame
-from auvopt.output.formats.common import (
-    Origin,
-    Start,
-    iso_time,
-    need_origin,
-    start_epoch,
-    summary,
-    track,
-)
+from auvopt.output.formats.common import Origin, Start, geo_positions, iso_time, map_inputs
 from auvopt.trajectory import Trajectory
 
 __all__ = ["KML_NAMESPACE", "to_kml"]
@@ -54,9 +46,7 @@ def _sub(parent: ET.Element, name: str, text: str | None = None) -> ET.Element:
 
 def _coordinates(frame: GeoFrame, points: Any) -> str:
     """``lon,lat,-depth`` tuples separated by spaces, at full precision."""
-    lat, lon = frame.to_geo(points[:, 0], points[:, 1])
-    return " ".join(f"{float(lo)!r},{float(la)!r},{0.0 - float(z)!r}"
-                    for la, lo, z in zip(lat, lon, points[:, 2]))
+    return " ".join(f"{lo!r},{la!r},{alt!r}" for lo, la, alt in geo_positions(frame, points))
 
 
 def _geometry(parent: ET.Element, kind: str, coordinates: str) -> None:
@@ -118,10 +108,8 @@ def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
         Without an origin (a map format needs the origin of the local frame), or with a
         bad ``dt``, ``tolerance`` or ``start``.
     """
-    frame = need_origin(origin, "KML")
-    epoch = start_epoch(start)
-    samples = track(traj, dt=dt, tolerance=tolerance)
-    info = summary(traj)
+    frame, epoch, samples, info = map_inputs(traj, origin, "KML", dt=dt, tolerance=tolerance,
+                                             start=start)
     root = ET.Element(_tag("kml"))
     doc = _sub(root, "Document")
     _sub(doc, "name", f"{traj.vehicle} ({traj.planner})")
