@@ -5,6 +5,7 @@ Shared data without fixtures (missions, hand-built vehicles) is in ``problems.py
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 
 import pytest
@@ -12,6 +13,10 @@ import pytest
 from auvopt.vehicle import Vehicle
 
 from .problems import bundled
+
+# No test compiles an NLP to C unless it asks to (tests/nlp/test_compiled.py): hundreds of
+# structures would each cost a compile of seconds
+os.environ.setdefault("AUVOPT_COMPILE", "off")
 
 
 @pytest.fixture(scope="session")

@@ -39,7 +39,7 @@ from auvopt.nlp.models import model_for
 from auvopt.nlp.options import Objective, PlanOptions, parse_objective
 from auvopt.nlp.proofs import check_battery, check_reachable, clearly_optimal
 from auvopt.nlp.relaxed import plan_relaxed
-from auvopt.nlp.solvers import BuiltSolver, SolveResult, build_solver, solve
+from auvopt.nlp.solvers import BuiltSolver, SolveResult, build_solver, solve, upgraded
 from auvopt.nlp.state import VehicleState
 from auvopt.nlp.transcription import Structure, Transcription
 from auvopt.nlp.tries import (
@@ -121,7 +121,8 @@ class Planner:
 
         fatrop is built with the constraints' equality flags, so they are part of its key;
         every ``sqp-osqp`` solver of a structure shares one set of derivative functions and
-        one OSQP workspace (:mod:`auvopt.nlp.sqp`).
+        one OSQP workspace (:mod:`auvopt.nlp.sqp`). An IPOPT solver whose functions compile
+        in the background is handed out compiled once they are (:mod:`auvopt.nlp.compiled`).
         """
         b = self.built(structure)
         flags = tuple(equality) if opts.solver == "fatrop" else ()
@@ -129,6 +130,7 @@ class Planner:
         if key not in b.solvers:
             b.solvers[key] = build_solver(b.transcription, opts.solver, max_iter=opts.max_iter,
                                           tol=opts.tol, warm=warm, equality=equality)
+        b.solvers[key] = upgraded(b.solvers[key])
         return b.transcription, b.solvers[key]
 
     def prepare(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],

@@ -20,10 +20,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.nlp.clock import StopAt, call_with_limit
+from auvopt.nlp.compiled import Upgrade, compiled_solver
 from auvopt.nlp.transcription import Transcription
 from auvopt.trajectory import SolverStats
 
-__all__ = ["WALL_TIME_STATUS", "Bounds", "BuiltSolver", "SolveResult", "build_solver", "solve"]
+__all__ = ["WALL_TIME_STATUS", "Bounds", "BuiltSolver", "SolveResult", "build_solver", "solve",
+           "upgraded"]
 
 #: the status of a solve stopped at its wall-time limit
 WALL_TIME_STATUS = "stopped at the wall-time limit"
@@ -134,18 +136,44 @@ class BuiltSolver:
     stop : StopAt or None
         Its iteration callback (IPOPT); None: a limited ``nlpsol`` solve runs in a child
         process (fatrop calls no callback). Not used by the SQP.
+    upgrade : Upgrade or None
+        IPOPT with its functions compiling to C in the background
+        (:mod:`auvopt.nlp.compiled`): :func:`upgraded` swaps the compiled solver in.
     """
 
     function: ca.Function | SqpSolver
     name: str
     stop: StopAt | None
+    upgrade: Upgrade | None = None
+
+
+def _ipopt(tr: Transcription, opts: dict[str, Any], stop: StopAt) -> BuiltSolver:
+    """IPOPT in CasADi's virtual machine, or compiled (:mod:`auvopt.nlp.compiled`) when the
+    NLP has no Python derivative callbacks."""
+    vm = ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp, opts)
+    if tr.derivatives:  # Python callbacks cannot be generated as C
+        return BuiltSolver(vm, "ipopt", stop)
+    out = compiled_solver(vm, opts)
+    if isinstance(out, Upgrade):
+        return BuiltSolver(vm, "ipopt", stop, out)
+    return BuiltSolver(vm if out is None else out, "ipopt", stop)
+
+
+def upgraded(solver: BuiltSolver) -> BuiltSolver:
+    """``solver``, or its compiled twin once its background compile is over (the virtual
+    machine's solver again when the compile failed)."""
+    if solver.upgrade is None or not solver.upgrade.done():
+        return solver
+    fn = solver.upgrade.solver()
+    return BuiltSolver(solver.function if fn is None else fn, solver.name, solver.stop)
 
 
 def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
                  warm: bool = False, equality: list[bool] | None = None) -> BuiltSolver:
     """The solver of back end ``name`` for this transcription: IPOPT and fatrop as CasADi
     ``nlpsol`` Functions (IPOPT with the transcription's own derivative functions where it
-    has them, see :attr:`~auvopt.nlp.transcription.Transcription.derivatives`), ``sqp-osqp``
+    has them, see :attr:`~auvopt.nlp.transcription.Transcription.derivatives`, else
+    compiled to C where it can be, :mod:`auvopt.nlp.compiled`), ``sqp-osqp``
     as :class:`~auvopt.nlp.sqp.SqpSolver` (its derivatives and OSQP workspace built once
     per transcription; ``warm``: at most :data:`WARM_SQP_MAX_ITER` iterations)."""
     ng = int(tr.nlp["g"].numel())
@@ -158,8 +186,7 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
     if name == "ipopt":
         stop = StopAt(tr.n_w, ng, tr.n_params)
         opts = {**_ipopt_options(max_iter, tol, warm), **tr.derivatives}
-        return BuiltSolver(ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp,
-                                     {**opts, "iteration_callback": stop}), name, stop)
+        return _ipopt(tr, {**opts, "iteration_callback": stop}, stop)
     if name == "sqp-osqp":
         from auvopt.nlp.sqp import SqpSettings, sqp_solver
 
