@@ -25,6 +25,7 @@ import logging
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -44,6 +45,10 @@ log = logging.getLogger(__name__)
 MODES = ("auto", "off", "wait")
 #: -O1: the solve of -Os in two thirds of its compile time; -O0 gives half the gain
 COMPILE_FLAGS = ("-fPIC", "-shared", "-O1")
+#: above this many characters of C, -O0: gcc's -O1 time grows much faster than the source
+#: (0.75 MB: 6 s, 1.8 MB: 150 s and 1.8 GB of memory; -O0: 2 s and 5 s)
+O1_MAX_CHARS = 1_200_000
+LARGE_FLAGS = ("-fPIC", "-shared", "-O0")
 #: seconds a compile may take before it is given up
 TIMEOUT_S = 120.0
 _SUFFIX = ".dll" if sys.platform == "win32" else ".so"
@@ -112,7 +117,7 @@ def source(solver: ca.Function) -> Source | None:
     except RuntimeError as err:
         log.debug("no C for the NLP: %s", err)
         return None
-    command = (*cc, *COMPILE_FLAGS)
+    command = (*cc, *(COMPILE_FLAGS if len(text) <= O1_MAX_CHARS else LARGE_FLAGS))
     digest = hashlib.sha256("\0".join(
         (text, str(getattr(ca, "__version__", "")), *command)).encode()).hexdigest()
     return Source(text, command, cache_dir() / f"nlp_{digest[:40]}{_SUFFIX}")
@@ -131,12 +136,9 @@ def build(src: Source) -> bool:
         src.library.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=_SUFFIX, dir=src.library.parent)
         os.close(fd)
-        done = subprocess.run([*src.command, "-x", "c", "-", "-o", tmp],
-                              input=src.text.encode(), capture_output=True,
-                              timeout=TIMEOUT_S, check=False)
-        if done.returncode != 0:
-            log.debug("compile failed (%d): %s", done.returncode,
-                      done.stderr.decode(errors="replace")[:2000])
+        code, err = _compile([*src.command, "-x", "c", "-", "-o", tmp], src.text)
+        if code != 0:
+            log.debug("compile failed (%d): %s", code, err.decode(errors="replace")[:2000])
             return False
         os.replace(tmp, src.library)
         tmp = None
@@ -148,6 +150,26 @@ def build(src: Source) -> bool:
         if tmp is not None:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
+
+
+def _compile(command: list[str], text: str) -> tuple[int, bytes]:
+    """Run the compiler on ``text``: its exit code and error output.
+
+    It runs in a session of its own so that a timeout kills the driver's children too (a
+    killed ``cc`` leaves ``cc1`` running)."""
+    posix = os.name == "posix"
+    proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, start_new_session=posix)
+    try:
+        _, err = proc.communicate(text.encode(), timeout=TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        if posix:
+            with contextlib.suppress(OSError):
+                os.killpg(proc.pid, signal.SIGKILL)
+        proc.kill()
+        proc.communicate()
+        raise
+    return proc.returncode, err
 
 
 def load(library: Path, opts: dict[str, Any]) -> ca.Function | None:
@@ -170,7 +192,8 @@ class _Job:
         self._thread.start()
 
     def _run(self) -> None:
-        self.ok = build(self.src)
+        with _ONE_AT_A_TIME:
+            self.ok = build(self.src)
 
     def running(self) -> bool:
         return self._thread.is_alive()
@@ -179,15 +202,25 @@ class _Job:
         self._thread.join(seconds)
 
 
+#: background compiles queued at most: a study of many structures must not start a compiler
+#: (up to a gigabyte of memory each) per structure; beyond it they stay uncompiled
+MAX_QUEUED = 4
 _JOBS: dict[Path, _Job] = {}  # one compile per library in this process
 _JOBS_LOCK = threading.Lock()
+_ONE_AT_A_TIME = threading.Lock()
 
 
-def _start(src: Source) -> _Job:
+def _start(src: Source) -> _Job | None:
+    """The compile of ``src``, started unless this process has started it before (one
+    that failed is not retried); None when the queue is full."""
     with _JOBS_LOCK:
         job = _JOBS.get(src.library)
-        if job is None or (not job.running() and not job.ok):  # none yet, or a retry
-            job = _JOBS[src.library] = _Job(src)
+        if job is not None:
+            return job
+        if sum(j.running() for j in _JOBS.values()) >= MAX_QUEUED:
+            log.debug("%d compiles queued: %s is not compiled", MAX_QUEUED, src.library.name)
+            return None
+        job = _JOBS[src.library] = _Job(src)
         return job
 
 
@@ -242,9 +275,8 @@ def compiled_solver(solver: ca.Function, opts: dict[str, Any]
         return None
     if src.library.exists() or (mode == "wait" and build(src)):
         return load(src.library, opts)
-    if mode == "wait":
-        return None
-    return Upgrade(_start(src), opts)
+    job = None if mode == "wait" else _start(src)
+    return None if job is None else Upgrade(job, opts)
 
 
 def is_compiled(solver: object) -> bool:

@@ -114,6 +114,15 @@ def test_background_compile_is_swapped_in(cache: Path, monkeypatch: pytest.Monke
     assert _calls(cache) == 1
 
 
+def test_full_queue_stays_in_the_virtual_machine(cache: Path,
+                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("AUVOPT_COMPILE", "auto")
+    monkeypatch.setattr(compiled, "MAX_QUEUED", 0)
+    built = _built(Planner())[1]
+    assert built.upgrade is None and not compiled.is_compiled(built.function)
+    assert _calls(cache) == 0
+
+
 @pytest.mark.parametrize("body", [
     "exit 1",                                              # a compile error
     'for a; do o="$a"; done; echo junk > "$o"',            # a library that does not load
