@@ -26,6 +26,10 @@ from typing import Any, TypeVar
 
 import numpy as np
 
+# The scripts measure CasADi's virtual machine unless asked otherwise (compiled.py sets its
+# own modes): a background compiler would share the cores with the timed solves
+os.environ.setdefault("AUVOPT_COMPILE", "off")
+
 try:
     import auvopt
 except ImportError:  # running from a source checkout without installing
