@@ -2,7 +2,7 @@
 
 CasADi evaluates the functions of an ``nlpsol`` (objective, constraints, their
 derivatives) in its virtual machine; the same functions generated as C and compiled into
-a shared library make an IPOPT solve about 5-10 % faster (``benchmarks/compiled.py``)
+a shared library make an IPOPT solve 3-8 % faster (``benchmarks/compiled.py``)
 with the same iterates. The library is named by the SHA-256 of its C source, the CasADi
 version and the compiler command, and kept in :func:`cache_dir`, so a structure is
 compiled once per machine, not once per process.
@@ -19,6 +19,7 @@ CasADi releases the GIL, and its objects must stay on the thread that owns them.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import hashlib
 import logging
@@ -30,6 +31,7 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -134,13 +136,16 @@ def build(src: Source) -> bool:
     tmp: str | None = None
     try:
         src.library.parent.mkdir(parents=True, exist_ok=True)
+        _sweep(src.library.parent)
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=_SUFFIX, dir=src.library.parent)
         os.close(fd)
+        _TEMPS.add(tmp)
         code, err = _compile([*src.command, "-x", "c", "-", "-o", tmp], src.text)
         if code != 0:
             log.debug("compile failed (%d): %s", code, err.decode(errors="replace")[:2000])
             return False
         os.replace(tmp, src.library)
+        _TEMPS.discard(tmp)
         tmp = None
         return True
     except (OSError, subprocess.SubprocessError) as err:  # no cache dir, no process, timeout
@@ -148,28 +153,60 @@ def build(src: Source) -> bool:
         return False
     finally:
         if tmp is not None:
+            _TEMPS.discard(tmp)
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
 
 
-def _compile(command: list[str], text: str) -> tuple[int, bytes]:
-    """Run the compiler on ``text``: its exit code and error output.
+_RUNNING: set[subprocess.Popen[bytes]] = set()  # compilers to stop when Python exits
+_TEMPS: set[str] = set()  # and their temporary files to remove
 
-    It runs in a session of its own so that a timeout kills the driver's children too (a
-    killed ``cc`` leaves ``cc1`` running)."""
-    posix = os.name == "posix"
+
+def _kill(proc: subprocess.Popen[bytes]) -> None:
+    """Kill a compiler and its children (it runs in a session of its own: a killed ``cc``
+    leaves ``cc1`` running)."""
+    if os.name == "posix":
+        with contextlib.suppress(OSError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    with contextlib.suppress(OSError):
+        proc.kill()
+
+
+@atexit.register
+def _stop_compilers() -> None:
+    """At exit, a background compile's result would never be used by this process."""
+    for proc in list(_RUNNING):
+        _kill(proc)
+    for tmp in list(_TEMPS):
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+
+
+def _compile(command: list[str], text: str) -> tuple[int, bytes]:
+    """Run the compiler on ``text``: its exit code and error output; killed (with its
+    children) after :data:`TIMEOUT_S`."""
     proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, start_new_session=posix)
+                            stderr=subprocess.PIPE, start_new_session=os.name == "posix")
+    _RUNNING.add(proc)
     try:
         _, err = proc.communicate(text.encode(), timeout=TIMEOUT_S)
     except subprocess.TimeoutExpired:
-        if posix:
-            with contextlib.suppress(OSError):
-                os.killpg(proc.pid, signal.SIGKILL)
-        proc.kill()
+        _kill(proc)
         proc.communicate()
         raise
+    finally:
+        _RUNNING.discard(proc)
     return proc.returncode, err
+
+
+def _sweep(folder: Path) -> None:
+    """Remove temporary files older than two timeouts (left by a process that was killed
+    while it compiled; a live compile's file is younger)."""
+    now = time.time()
+    for tmp in folder.glob(".tmp-*"):
+        with contextlib.suppress(OSError):
+            if now - tmp.stat().st_mtime > 2 * TIMEOUT_S:
+                tmp.unlink()
 
 
 def load(library: Path, opts: dict[str, Any]) -> ca.Function | None:

@@ -7,7 +7,9 @@ second). The compiler is wrapped in a script that counts its calls.
 
 from __future__ import annotations
 
+import os
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -138,6 +140,19 @@ def test_failed_compile_falls_back(cache: Path, monkeypatch: pytest.MonkeyPatch,
     _same(res, reference)
     assert capfd.readouterr() == ("", "")
     assert not [p for p in (cache / "cache").iterdir() if p.name.startswith(".tmp-")]
+
+
+def test_old_temporary_files_are_removed(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    _script(monkeypatch, cache, "exit 1")
+    folder = cache / "cache"
+    folder.mkdir()
+    old, new = folder / ".tmp-old.so", folder / ".tmp-new.so"
+    for f in (old, new):
+        f.write_text("")
+    stale = time.time() - 3 * compiled.TIMEOUT_S
+    os.utime(old, (stale, stale))
+    _built(Planner())
+    assert not old.exists() and new.exists()
 
 
 def test_no_compiler_falls_back(cache: Path, monkeypatch: pytest.MonkeyPatch,
