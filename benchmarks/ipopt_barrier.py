@@ -24,8 +24,17 @@ from pathlib import Path
 from typing import Any
 
 import casadi as ca
-import numpy as np
-from _common import RESULTS, Text, args_dict, git_revision, loadavg, machine, table, write_csv, write_json
+from _common import (
+    RESULTS,
+    Text,
+    args_dict,
+    git_revision,
+    loadavg,
+    machine,
+    table,
+    write_csv,
+    write_json,
+)
 from sqp_osqp import missions
 
 import auvopt

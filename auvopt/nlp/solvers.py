@@ -20,10 +20,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.nlp.clock import StopAt, call_with_limit
+from auvopt.nlp.compiled import Upgrade, compile_mode, compiled_solver
 from auvopt.nlp.transcription import Transcription
 from auvopt.trajectory import SolverStats
 
-__all__ = ["WALL_TIME_STATUS", "Bounds", "BuiltSolver", "SolveResult", "build_solver", "solve"]
+__all__ = ["WALL_TIME_STATUS", "Bounds", "BuiltSolver", "SolveResult", "build_solver", "solve",
+           "upgraded"]
 
 #: the status of a solve stopped at its wall-time limit
 WALL_TIME_STATUS = "stopped at the wall-time limit"
@@ -137,18 +139,74 @@ class BuiltSolver:
     stop : StopAt or None
         Its iteration callback (IPOPT); None: a limited ``nlpsol`` solve runs in a child
         process (fatrop calls no callback). Not used by the SQP.
+    upgrade : Upgrade or None
+        IPOPT with its functions compiling to C in the background
+        (:mod:`auvopt.nlp.compiled`): :func:`upgraded` swaps the compiled solver in.
+    compile_opts : dict or None
+        IPOPT in the virtual machine that may still be compiled (``AUVOPT_COMPILE=auto``):
+        its ``nlpsol`` options, for the compiled twin.
+    uses : int
+        How often :func:`upgraded` handed it out.
     """
 
     function: ca.Function | SqpSolver
     name: str
     stop: StopAt | None
+    upgrade: Upgrade | None = None
+    compile_opts: dict[str, Any] | None = None
+    uses: int = 0
+
+
+#: ``AUVOPT_COMPILE=auto`` compiles a solver when it is handed out for this many solves:
+#: a structure solved again and again (a sweep, a study, a re-plan loop) repays the
+#: compile; a one-shot call would pay the C generation (0.06-0.25 s) and exit before the
+#: compiler is done
+COMPILE_AFTER = 3
+
+
+def _ipopt(tr: Transcription, opts: dict[str, Any], stop: StopAt) -> BuiltSolver:
+    """IPOPT in CasADi's virtual machine, or compiled (:mod:`auvopt.nlp.compiled`) when the
+    NLP has no Python derivative callbacks: at once with ``AUVOPT_COMPILE=wait``, after
+    :data:`COMPILE_AFTER` uses with ``auto``."""
+    vm = ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp, opts)
+    if tr.derivatives:  # Python callbacks cannot be generated as C
+        return BuiltSolver(vm, "ipopt", stop)
+    mode = compile_mode()
+    if mode == "auto":
+        return BuiltSolver(vm, "ipopt", stop, compile_opts=opts)
+    out = compiled_solver(vm, opts) if mode == "wait" else None
+    return BuiltSolver(vm if out is None else cast(ca.Function, out), "ipopt", stop)
+
+
+def _start_compile(solver: BuiltSolver) -> BuiltSolver:
+    """``solver`` compiled from the disk cache, or with its background compile started."""
+    opts, solver.compile_opts = solver.compile_opts, None
+    out = compiled_solver(cast(ca.Function, solver.function), opts or {})
+    if isinstance(out, Upgrade):
+        solver.upgrade = out
+        return solver
+    return solver if out is None else BuiltSolver(out, solver.name, solver.stop)
+
+
+def upgraded(solver: BuiltSolver) -> BuiltSolver:
+    """``solver`` handed out once more: compiled from the disk cache or with its compile
+    started at its :data:`COMPILE_AFTER`-th use, and its compiled twin once the background
+    compile is over (the virtual machine's solver again when the compile failed)."""
+    solver.uses += 1
+    if solver.compile_opts is not None and solver.uses >= COMPILE_AFTER:
+        solver = _start_compile(solver)
+    if solver.upgrade is None or not solver.upgrade.done():
+        return solver
+    fn = solver.upgrade.solver()
+    return BuiltSolver(solver.function if fn is None else fn, solver.name, solver.stop)
 
 
 def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
                  warm: bool = False, equality: list[bool] | None = None) -> BuiltSolver:
     """The solver of back end ``name`` for this transcription: IPOPT and fatrop as CasADi
     ``nlpsol`` Functions (IPOPT with the transcription's own derivative functions where it
-    has them, see :attr:`~auvopt.nlp.transcription.Transcription.derivatives`), ``sqp-osqp``
+    has them, see :attr:`~auvopt.nlp.transcription.Transcription.derivatives`, else
+    compiled to C where it can be, :mod:`auvopt.nlp.compiled`), ``sqp-osqp``
     as :class:`~auvopt.nlp.sqp.SqpSolver` (its derivatives and OSQP workspace built once
     per transcription; ``warm``: at most :data:`WARM_SQP_MAX_ITER` iterations)."""
     ng = int(tr.nlp["g"].numel())
@@ -162,8 +220,7 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
         stop = StopAt(tr.n_w, ng, tr.n_params)
         opts = {**_ipopt_options(max_iter, tol, warm, tr.structure.model.mu_strategy),
                 **tr.derivatives}
-        return BuiltSolver(ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp,
-                                     {**opts, "iteration_callback": stop}), name, stop)
+        return _ipopt(tr, {**opts, "iteration_callback": stop}, stop)
     if name == "sqp-osqp":
         from auvopt.nlp.sqp import SqpSettings, sqp_solver
 

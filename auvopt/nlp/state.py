@@ -11,8 +11,8 @@ from auvopt.environment import Environment, check_environment
 from auvopt.errors import InvalidInput
 from auvopt.nlp.guess_env import midpoint_current
 from auvopt.trajectory import Trajectory
-from auvopt.verify import DEFAULT_TOLERANCES
 from auvopt.vehicle import Kind, TorpedoParams, Vehicle
+from auvopt.verify import DEFAULT_TOLERANCES
 from auvopt.waypoint import Waypoint, finite_number
 
 __all__ = ["VehicleState"]
