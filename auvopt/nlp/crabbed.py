@@ -133,8 +133,8 @@ def _priced(vehicle: Vehicle, traj: Trajectory, mission: Sequence[Waypoint],
             environment: Environment) -> Trajectory | None:
     """The candidate with the verifier's energy, when it passes in the environment."""
     report = verify(vehicle, traj, mission, environment=environment)
-    if not math.isfinite(report.energy):
-        return None
+    if not math.isfinite(report.energy) or any(v.name != "energy" for v in report.violations):
+        return None  # it breaks more than the (unpriced) energy claim: pricing cannot help
     priced = replace(traj, energy=report.energy)
     if not verify(vehicle, priced, mission, environment=environment).passed:
         return None
