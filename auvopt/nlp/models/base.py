@@ -110,7 +110,7 @@ class KindModel:
     #: flown in another time (warm starts along a sweep of arrival times)
     time_exponents: ClassVar[tuple[float, ...]] = ()
     #: IPOPT's barrier-parameter rule for a cold solve (``docs/models.md`` §8)
-    mu_strategy: ClassVar[str] = "adaptive"
+    mu_strategy: ClassVar[str] = "monotone"
 
     @property
     def n_att(self) -> int:

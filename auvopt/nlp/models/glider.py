@@ -125,9 +125,6 @@ class GliderModel(KindModel):
     param_names: ClassVar[tuple[str, ...]] = ("polar_a", "polar_b", "polar_c",
                                               "water_density", "hull_length")
     time_exponents: ClassVar[tuple[float, ...]] = (0.5, 0.0, 0.0, 1.0)  # V = s^2 sqrt(2/rho)
-    # the adaptive rule cost the glider verified optima (a hotel-dominated objective, a
-    # two-yo-yo level transit): the monotone one is kept
-    mu_strategy: ClassVar[str] = "monotone"
 
     def params(self, vehicle: Vehicle) -> list[float]:
         g = kind_params(vehicle, GliderParams)
