@@ -1,14 +1,14 @@
 """IPOPT's barrier-parameter rule for cold solves: ``monotone`` against ``adaptive``.
 
-Each vehicle kind's NLP model names the rule its cold IPOPT solves use
-(``KindModel.mu_strategy``, ``docs/models.md`` §8). This script measures the choice side
-by side: on the paper missions and a fixed random mission set (the one of
-``sqp_osqp.py``: Typhoon, Remus and SeaGlider in turn, 2-4 waypoints, energy objective,
-grid 40), the NLP the planner builds is solved from the planner's own initial guess with
-each rule, interleaved (the order alternates per repetition). Per mission: success,
-iterations, median solve time and the objective difference between the two rules; per
-kind: the counts of missions where one rule ends at a lower objective (by more than 1e-6
-relative) and the median iteration and time ratios.
+The planner uses IPOPT's default ``monotone`` rule (``docs/models.md`` §8 says why). This
+script measures the alternative side by side: on the paper missions and a fixed random
+mission set (the one of ``sqp_osqp.py``: Typhoon, Remus and SeaGlider in turn, 2-4
+waypoints, energy objective, grid 40), the NLP the planner builds is solved from the
+planner's own initial guess with each rule, interleaved (the order alternates per
+repetition). Per mission: success, iterations, median solve time and the objective
+difference between the two rules; per kind: the counts of missions where one rule ends
+at a lower objective (by more than 1e-6 relative) and the median iteration and time
+ratios.
 
 Prints the tables, the machine and the versions, and writes CSV/JSON/text to ``--out``.
 

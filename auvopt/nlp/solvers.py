@@ -84,6 +84,8 @@ class SolveResult:
 
 def _ipopt_options(max_iter: int, tol: float, warm: bool,
                    mu_strategy: str = "monotone") -> dict[str, Any]:
+    """IPOPT's options; ``mu_strategy`` its barrier-parameter rule for a cold solve
+    (IPOPT's default ``monotone`` is the library's: docs/models.md §8)."""
     opts: dict[str, Any] = {
         "print_time": False,
         "ipopt.print_level": 0,
@@ -95,7 +97,7 @@ def _ipopt_options(max_iter: int, tol: float, warm: bool,
         "ipopt.hessian_approximation": "exact",
         "ipopt.linear_solver": "mumps",
     }
-    if not warm:  # the kind's rule (docs/models.md §8); a warm start keeps mu near 0
+    if not warm:  # (a warm start keeps mu near 0 from the start)
         opts["ipopt.mu_strategy"] = mu_strategy
     else:  # re-solve from a neighbouring solution (docs/models.md §8: these paid off)
         opts.update({
@@ -218,8 +220,7 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
                                      _fatrop_options(max_iter, tol, equality)), name, None)
     if name == "ipopt":
         stop = StopAt(tr.n_w, ng, tr.n_params)
-        opts = {**_ipopt_options(max_iter, tol, warm, tr.structure.model.mu_strategy),
-                **tr.derivatives}
+        opts = {**_ipopt_options(max_iter, tol, warm), **tr.derivatives}
         return _ipopt(tr, {**opts, "iteration_callback": stop}, stop)
     if name == "sqp-osqp":
         from auvopt.nlp.sqp import SqpSettings, sqp_solver

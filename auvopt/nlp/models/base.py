@@ -109,8 +109,6 @@ class KindModel:
     #: ``u_new = u_old * (T_old/T_new)**e``: how each control scales when the same path is
     #: flown in another time (warm starts along a sweep of arrival times)
     time_exponents: ClassVar[tuple[float, ...]] = ()
-    #: IPOPT's barrier-parameter rule for a cold solve (``docs/models.md`` §8)
-    mu_strategy: ClassVar[str] = "monotone"
 
     @property
     def n_att(self) -> int:

@@ -43,11 +43,6 @@ class TorpedoModel(KindModel):
     param_names: ClassVar[tuple[str, ...]] = ("k_surge", "min_turn_radius")
     surge_control: ClassVar[str | None] = "v"
     time_exponents: ClassVar[tuple[float, ...]] = (1.0, 1.0, 1.0)
-    # IPOPT's adaptive barrier rule: 0.71x the iterations and 0.89x the time of the
-    # monotone one, at the same optima (benchmarks/ipopt_barrier.py); the hover and glider
-    # models keep the monotone rule (with the adaptive one, random hover and glider
-    # missions of the test suite and benchmarks ended in worse local optima)
-    mu_strategy: ClassVar[str] = "adaptive"
 
     def params(self, vehicle: Vehicle) -> list[float]:
         m = kind_params(vehicle, TorpedoParams)
