@@ -97,7 +97,7 @@ def _ipopt_options(max_iter: int, tol: float, warm: bool,
         "ipopt.hessian_approximation": "exact",
         "ipopt.linear_solver": "mumps",
     }
-    if not warm:  # (a warm start keeps mu near 0 from the start)
+    if not warm:  # a warm start has its own barrier settings below
         opts["ipopt.mu_strategy"] = mu_strategy
     else:  # re-solve from a neighbouring solution (docs/models.md §8: these paid off)
         opts.update({

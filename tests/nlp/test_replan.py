@@ -122,6 +122,21 @@ def test_a_state_outside_the_envelope_is_refused(
         auvopt.replan(traj, 50.0, state, vehicle=v, mission=paper_mission("remus"))
 
 
+def test_the_envelope_of_a_state_has_the_verifiers_tolerances(
+        planned: dict[str, tuple[Vehicle, Trajectory]]) -> None:
+    """A state on a verified plan may sit a verifier's tolerance past a bound (a
+    time-optimal plan at max_speed): it is accepted; past the tolerance it is not."""
+    v = planned["remus"][0]
+    tol = auvopt.verify.DEFAULT_TOLERANCES
+    edge = VehicleState(0.0, 0.0, -0.5 * tol.depth, 0.0, 0.0,
+                        v.max_speed * (1 + 0.5 * tol.speed_rtol))
+    edge.check(v)
+    with pytest.raises(InvalidInput, match=r"exceeds Remus's max_speed 2\.3 m/s"):
+        dataclasses.replace(edge, speed=v.max_speed * (1 + 2 * tol.speed_rtol)).check(v)
+    with pytest.raises(InvalidInput, match="above the sea surface"):
+        dataclasses.replace(edge, z=-2 * tol.depth).check(v)
+
+
 @pytest.mark.parametrize(("t", "needle"), [
     (-5.0, r"re-plan time t=-5 s is outside the mission \[0, 200\] s"),
     (250.0, r"re-plan time t=250 s is outside the mission \[0, 200\] s"),
