@@ -113,7 +113,8 @@ def _knots(vehicle: Vehicle, traj: Trajectory, times: FloatArray, water: FloatAr
 
 def _flown(vehicle: Vehicle, traj: Trajectory, times: FloatArray, points: FloatArray,
            environment: Environment) -> Trajectory | None:
-    """The pieces as a trajectory in the current (energy still unpriced: nan)."""
+    """The pieces as a trajectory in the current (energy still unpriced: 0, a finite
+    claim that the verifier flags as its only ``energy`` violation)."""
     current, problems = chord_current(environment, times, points)
     if current is None or problems:
         return None
@@ -126,7 +127,7 @@ def _flown(vehicle: Vehicle, traj: Trajectory, times: FloatArray, points: FloatA
     wps = [Waypoint(float(t), float(p[0]), float(p[1]), float(p[2]))
            for t, p in zip(times, points)]
     return replace(traj, waypoints=wps, actions=actions, attitude_knots=knots,
-                   energy=math.nan, lumped_pitch_resets=())
+                   energy=0.0, lumped_pitch_resets=())
 
 
 def _priced(vehicle: Vehicle, traj: Trajectory, mission: Sequence[Waypoint],

@@ -13,15 +13,50 @@ from auvopt.trajectory import GridData, Status, Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["to_trajectory"]
+__all__ = ["COLLAPSED", "kept_nodes", "to_trajectory"]
 
 FloatArray = NDArray[np.float64]
 
 
+#: an interval at most this long [s per s of the mission's time scale] belongs to a phase
+#: the solver shrank to nothing: its duration sits at its lower bound (1e-9) and the node
+#: times, within the constraint tolerance (1e-8), can even step back by about as much
+COLLAPSED = 1e-7
+
+
+def kept_nodes(h: FloatArray, scale: float, fixed: NDArray[np.bool_]
+               ) -> tuple[NDArray[np.int64], NDArray[np.int64]] | None:
+    """The nodes and intervals left when collapsed intervals are merged away.
+
+    A run of intervals of duration ``h_j <= COLLAPSED * scale`` (nodes ``a..b``) is
+    removed with its inner nodes and its end node ``b``, or its start node ``a`` where
+    ``b`` is ``fixed`` (a waypoint's position), so that it merges into the neighbouring
+    interval; the interval that then joins two kept nodes takes the controls of the
+    longest one between them. Returns ``(nodes, intervals)``, or None when a step is more
+    negative than a collapsed one.
+    """
+    eps = COLLAPSED * scale
+    if np.any(h < -eps):
+        return None
+    keep = np.ones(len(h) + 1, dtype=bool)
+    edges = np.diff(np.concatenate([[0], (h <= eps).astype(np.int8), [0]]))
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+        keep[a + 1:b] = False
+        if not fixed[b]:
+            keep[b] = False
+        elif not fixed[a]:
+            keep[a] = False
+    nodes = np.flatnonzero(keep)
+    intervals = np.array([a + int(np.argmax(h[a:b])) for a, b in zip(nodes[:-1], nodes[1:])],
+                         dtype=np.int64)
+    return nodes, intervals
+
+
 def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: SolveResult,
                   status: Status) -> Trajectory | None:
-    """Unscale the solution, clip rounding-level bound violations and build the result;
-    None when the node times do not increase (a phase shrunk to nothing past its bound).
+    """Unscale the solution, clip rounding-level bound violations, merge away the
+    intervals of phases shrunk to nothing (:func:`kept_nodes`) and build the result; None
+    when the node times still do not increase.
 
     Energy is recomputed from the chords, ``sum_k h_k (P(v_k) + k_yaw |r_k|^3) + P_hotel T``
     with the kind's numpy power law (:meth:`~auvopt.nlp.models.KindModel.chord_power`) and
@@ -33,8 +68,14 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     w = np.clip(res.w, inst.bounds.lbx, inst.bounds.ubx)
     X, U = w[tr.node_index], w[tr.control_index]
     L, T = inst.length_scale, inst.time_scale
-    pos = X[:, :3] * L + inst.origin
     times = inst.t0 + X[:, lay.state("t")] * T
+    ix = tr.node_index[:, 0]
+    kept = kept_nodes(np.diff(times), T, inst.bounds.lbx[ix] == inst.bounds.ubx[ix])
+    if kept is None:
+        return None
+    nodes, intervals = kept
+    X, U, times = X[nodes], U[intervals], times[nodes]
+    pos = X[:, :3] * L + inst.origin
     att = X[:, lay.attitude]
     h = np.diff(times)
     if not np.all(h > 0):
@@ -52,7 +93,7 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
         controls=controls,
         state_names=("x", "y", "z", *m.attitude_names),
         control_names=m.control_names,
-        phase_of_interval=s.phase_of_interval,
+        phase_of_interval=s.phase_of_interval[intervals],
     )
     return Trajectory(
         waypoints=[Waypoint(float(t), *map(float, p)) for t, p in zip(times, pos)],
