@@ -14,6 +14,12 @@ from auvopt.nlp.result import COLLAPSED, kept_nodes
 from auvopt.verify import verify
 
 TINY = 0.1 * COLLAPSED  # a collapsed interval of a mission of time scale 1 s
+#: a seeded random SeaGlider mission (``benchmarks/sqp_osqp.py``, seed 0)
+TRANSIT = [Waypoint(0.0, 0.0, 0.0, 679.5026482671765),
+           Waypoint(18688.709459305228, 1368.3949185700696, -808.1730068503398,
+                    187.6063162035155),
+           Waypoint(21495.81985308906, 1163.140346775388, -1101.0005188294554,
+                    748.994830918356)]
 
 
 def test_an_inner_collapsed_run_merges_into_the_next_interval() -> None:
@@ -47,16 +53,11 @@ def test_no_collapse_keeps_every_node_and_a_real_step_back_is_refused() -> None:
 
 @pytest.mark.timeout(120)
 def test_a_glider_transit_whose_last_phase_collapses_is_planned() -> None:
-    """Seeded random SeaGlider mission (``benchmarks/sqp_osqp.py``, seed 0): the saw-tooth
-    NLP shrinks the last phase of the second leg to nothing. It used to fail with
-    'non-increasing node times' and fall back to the rule-based plan (587.784 J); now
-    it is the verified optimum, 570.576 J."""
+    """:data:`TRANSIT`: the saw-tooth NLP shrinks the last phase of the second leg to
+    nothing. It used to fail with 'non-increasing node times' and fall back to the
+    rule-based plan (587.784 J); now it is the verified optimum, 570.576 J."""
     glider = auvopt.load_vehicle("seaglider")
-    mission = [Waypoint(0.0, 0.0, 0.0, 679.5026482671765),
-               Waypoint(18688.709459305228, 1368.3949185700696, -808.1730068503398,
-                        187.6063162035155),
-               Waypoint(21495.81985308906, 1163.140346775388, -1101.0005188294554,
-                        748.994830918356)]
+    mission = TRANSIT
     with warnings.catch_warnings():
         warnings.simplefilter("error", auvopt.PlanWarning)  # no fallback
         traj = auvopt.plan(glider, mission)
@@ -64,3 +65,20 @@ def test_a_glider_transit_whose_last_phase_collapses_is_planned() -> None:
     assert verify(glider, traj, mission).passed
     assert traj.energy == pytest.approx(570.576, rel=1e-4)
     assert traj.energy < 587.784
+
+
+@pytest.mark.timeout(120)
+def test_the_fallback_is_the_cheapest_valid_guess() -> None:
+    """With every NLP stopped after 2 iterations the same transit falls back: to the
+    saw-tooth guess (581.139 J), cheaper than the rule-based plan (587.784 J), which also
+    keeps every limit."""
+    glider = auvopt.load_vehicle("seaglider")
+    mission = TRANSIT
+    rules = auvopt.check_path(glider, mission)
+    assert verify(glider, rules, mission).passed
+    with pytest.warns(auvopt.PlanWarning, match="falling back to the saw-tooth transit"):
+        traj = auvopt.plan(glider, mission, max_iter=2)
+    assert str(traj.status) == "baseline_fallback" and traj.planner == "sawtooth"
+    assert verify(glider, traj, mission).passed
+    assert traj.energy == pytest.approx(581.139, rel=1e-5)
+    assert traj.energy < rules.energy
