@@ -183,8 +183,8 @@ def _breaks(plan: BaselinePlan, vehicle: Vehicle, environment: Environment | Non
 def fallback(planner: Planner, vehicle: Vehicle, wps: Sequence[Waypoint],
              plans: Sequence[BaselinePlan], reason: str, res: SolveResult | None = None,
              environment: Environment | None = None, limit: float = math.inf) -> Trajectory:
-    """A guess that satisfies every limit, as ``baseline_fallback``: the least-energy one
-    (the rule-based baseline where it is as cheap as any other).
+    """A guess that satisfies every limit, as ``baseline_fallback``: the rule-based
+    baseline if it does, else the least-energy one.
 
     Raises
     ------
@@ -194,8 +194,9 @@ def fallback(planner: Planner, vehicle: Vehicle, wps: Sequence[Waypoint],
         what the time-optimal trajectory found (with ``planner``).
     """
     valid = [p for p in plans if p.as_given]
-    if valid:  # the cheapest guess that keeps every limit; on a tie the paper's baseline
-        best = min(valid, key=lambda p: (p.trajectory.energy, p.source != "rules"))
+    if valid:  # the paper's baseline where it keeps every limit, else the cheapest guess
+        rules = [p for p in valid if p.source == "rules"]
+        best = rules[0] if rules else min(valid, key=lambda p: p.trajectory.energy)
         what = "the baseline" if best.source == "rules" else best.label
         warnings.warn(f"{vehicle.name}: falling back to {what}: {reason}", PlanWarning,
                       stacklevel=3)

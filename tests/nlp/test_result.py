@@ -66,19 +66,3 @@ def test_a_glider_transit_whose_last_phase_collapses_is_planned() -> None:
     assert traj.energy == pytest.approx(570.576, rel=1e-4)
     assert traj.energy < 587.784
 
-
-@pytest.mark.timeout(120)
-def test_the_fallback_is_the_cheapest_valid_guess() -> None:
-    """With every NLP stopped after 2 iterations the same transit falls back: to the
-    saw-tooth guess (581.139 J), cheaper than the rule-based plan (587.784 J), which also
-    keeps every limit."""
-    glider = auvopt.load_vehicle("seaglider")
-    mission = TRANSIT
-    rules = auvopt.check_path(glider, mission)
-    assert verify(glider, rules, mission).passed
-    with pytest.warns(auvopt.PlanWarning, match="falling back to the saw-tooth transit"):
-        traj = auvopt.plan(glider, mission, max_iter=2)
-    assert str(traj.status) == "baseline_fallback" and traj.planner == "sawtooth"
-    assert verify(glider, traj, mission).passed
-    assert traj.energy == pytest.approx(581.139, rel=1e-5)
-    assert traj.energy < rules.energy
