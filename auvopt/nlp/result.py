@@ -32,9 +32,12 @@ def kept_nodes(h: FloatArray, scale: float, fixed: NDArray[np.bool_]
     removed with its inner nodes and its end node ``b``, or its start node ``a`` where
     ``b`` is ``fixed`` (a waypoint's position), so that it merges into the neighbouring
     interval; the interval that then joins two kept nodes takes the controls of the
-    longest one between them. Returns ``(nodes, intervals)``, or None when a step is more
-    negative than a collapsed one.
+    longest one between them. Only a grid with a step that does not increase is changed
+    (tiny positive intervals are chords like any other). Returns ``(nodes, intervals)``,
+    or None when a step is more negative than a collapsed one.
     """
+    if np.all(h > 0.0):
+        return np.arange(len(h) + 1), np.arange(len(h))
     eps = COLLAPSED * scale
     if np.any(h < -eps):
         return None

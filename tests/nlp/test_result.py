@@ -42,12 +42,12 @@ def test_a_collapsed_run_before_a_fixed_node_merges_into_the_previous_interval()
     assert intervals.tolist() == [0, 1]
 
 
-def test_no_collapse_keeps_every_node_and_a_real_step_back_is_refused() -> None:
-    h = np.array([1.0, 2.0, 3.0])
+def test_increasing_times_keep_every_node_and_a_real_step_back_is_refused() -> None:
     fixed = np.array([True, False, False, True])
-    kept = kept_nodes(h, 1.0, fixed)
-    assert kept is not None
-    assert kept[0].tolist() == [0, 1, 2, 3] and kept[1].tolist() == [0, 1, 2]
+    for h in (np.array([1.0, 2.0, 3.0]), np.array([1.0, TINY, 3.0])):  # tiny but positive
+        kept = kept_nodes(h, 1.0, fixed)
+        assert kept is not None
+        assert kept[0].tolist() == [0, 1, 2, 3] and kept[1].tolist() == [0, 1, 2]
     assert kept_nodes(np.array([1.0, -10 * COLLAPSED, 1.0]), 1.0, fixed) is None
 
 
