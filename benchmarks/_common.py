@@ -254,6 +254,16 @@ def machine(load_start: Sequence[float], revision: str) -> dict[str, Any]:
             "loadavg_start": list(load_start), "loadavg_end": loadavg(), "note": SHARED_NOTE}
 
 
+def machine_line(meta: Mapping[str, Any], extra: Sequence[str] = ()) -> str:
+    """The ``machine: ...`` line of a report from :func:`machine`'s dict: platform, CPUs,
+    load at start and end, Python, CasADi, ``extra`` versions (e.g. ``"osqp"``), NumPy and
+    the revision."""
+    versions = "".join(f"{name} {meta[name]}, " for name in extra)
+    return (f"machine: {meta['platform']}, {meta['cpus']} CPUs, load {meta['loadavg_start']}"
+            f" -> {meta['loadavg_end']}; python {meta['python']}, casadi {meta['casadi']}, "
+            f"{versions}numpy {meta['numpy']}; revision {meta['auvopt_revision']}")
+
+
 def args_dict(args: Any) -> dict[str, Any]:
     """An ``argparse.Namespace`` as JSON-ready values (paths as strings)."""
     return {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()}

@@ -35,6 +35,7 @@ from _common import (
     git_revision,
     loadavg,
     machine,
+    machine_line,
     plan_sample,
     rotated,
     table,
@@ -201,10 +202,7 @@ def main() -> None:
     say(table(COLUMNS, [[r[c] for c in COLUMNS] for r in rows], right=True))
     meta = machine(load, git_revision())
     say()
-    say(f"machine: {meta['platform']}, {meta['cpus']} CPUs, load {meta['loadavg_start']} -> "
-        f"{meta['loadavg_end']}; python {meta['python']}, casadi {meta['casadi']}, "
-        f"numpy {meta['numpy']}; revision {meta['auvopt_revision']}; "
-        f"{time.strftime('%Y-%m-%d')}")
+    say(f"{machine_line(meta)}; {time.strftime('%Y-%m-%d')}")
     print(say, end="")
     stem = "compiled_quick" if args.quick else "compiled"
     write_csv(args.out / f"{stem}.csv", rows)

@@ -31,6 +31,7 @@ from _common import (
     git_revision,
     loadavg,
     machine,
+    machine_line,
     table,
     write_csv,
     write_json,
@@ -132,9 +133,7 @@ def main() -> None:
         for r in rows]))
     meta = machine(load, git_revision())
     say()
-    say(f"machine: {meta['platform']}, {meta['cpus']} CPUs, load {meta['loadavg_start']} -> "
-        f"{meta['loadavg_end']}; python {meta['python']}, casadi {meta['casadi']}, "
-        f"numpy {meta['numpy']}; revision {meta['auvopt_revision']}")
+    say(machine_line(meta))
     print(say, end="")
     stem = "ipopt_barrier_quick" if args.quick else "ipopt_barrier"
     write_csv(args.out / f"{stem}.csv", rows, list(rows[0]))

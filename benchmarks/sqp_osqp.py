@@ -38,6 +38,7 @@ from _common import (
     git_revision,
     loadavg,
     machine,
+    machine_line,
     table,
     write_csv,
     write_json,
@@ -291,9 +292,7 @@ def main() -> None:
     summary = report(rows, sw, say)
     meta = {**machine(load, git_revision()), "osqp": osqp.__version__}
     say()
-    say(f"machine: {meta['platform']}, {meta['cpus']} CPUs, load {meta['loadavg_start']} -> "
-        f"{meta['loadavg_end']}; python {meta['python']}, casadi {meta['casadi']}, "
-        f"osqp {meta['osqp']}, numpy {meta['numpy']}; revision {meta['auvopt_revision']}")
+    say(machine_line(meta, ("osqp",)))
     print(say, end="")
     stem = "sqp_osqp_quick" if args.quick else "sqp_osqp"
     write_csv(args.out / f"{stem}.csv", rows, sorted({k for r in rows for k in r},
