@@ -8,8 +8,9 @@ version and the compiler command, and kept in :func:`cache_dir`, so a structure 
 compiled once per machine, not once per process.
 
 The environment variable ``AUVOPT_COMPILE`` chooses when (:func:`compile_mode`):
-``auto`` (default) compiles in a background thread while the first solves use the virtual
-machine, ``wait`` compiles at once (tests, benchmarks), ``off`` never compiles. Any failure
+``auto`` (default) compiles a solver in a background thread from its third solve on
+(``auvopt.nlp.solvers.COMPILE_AFTER``) while the solves use the virtual machine,
+``wait`` compiles at once (tests, benchmarks), ``off`` never compiles. Any failure
 (no compiler, a compile error or timeout, an unwritable cache, a library that does not
 load) leaves the virtual machine in use, logged at debug level only.
 
