@@ -16,6 +16,7 @@ import warnings
 
 from auvopt.analysis.endurance import Endurance, endurance
 from auvopt.baseline import check_path
+from auvopt.constraints import AcousticLink, AcousticRange, Constraint, OperatingArea
 from auvopt.environment import (
     Cylinder,
     DepthProfileCurrent,
@@ -70,8 +71,11 @@ from auvopt.waypoint import Waypoint, wrap_angle
 __version__ = "0.1.0"
 
 __all__ = [
+    "AcousticLink",
+    "AcousticRange",
     "AuvoptError",
     "ClosedLoopResult",
+    "Constraint",
     "Cylinder",
     "DepthProfileCurrent",
     "DoubleGyre",
@@ -89,6 +93,7 @@ __all__ = [
     "Kind",
     "MissingDependency",
     "Objective",
+    "OperatingArea",
     "PlanOptions",
     "PlanWarning",
     "Planner",

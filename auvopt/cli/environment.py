@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from auvopt.environment import Environment
+from auvopt.environment import Environment, with_constraints
 from auvopt.environment.geo import GeoFrame
 from auvopt.environment.specs import (
     AVOID_FORMS,
@@ -76,6 +76,7 @@ def environment_from_args(args: argparse.Namespace) -> Environment | None:
     origin = None if frame is None else (frame.lat0, frame.lon0)
     env = build_environment(args.current, args.seabed, args.min_altitude, args.avoid or (),
                             origin=origin, start=args.start)
+    env = with_constraints(env, getattr(args, "constraints", ())) or env
     return None if env.is_calm else env
 
 

@@ -5,7 +5,9 @@ or ``"free"``: a free time) and either ``x, y, z`` [m] or ``lat, lon, depth`` [d
 m], every waypoint in the same form; top-level keys ``origin = [lat, lon]`` [deg] (the
 plane's origin; default for lat/lon waypoints: the first one), the environment specs of
 the command line ``current``, ``seabed``, ``min_altitude``, ``avoid`` (a list) and
-``start`` (``docs/environment_files.md``), and an ``[options]`` table with ``planner``,
+``start`` (``docs/environment_files.md``), ``[[constraint]]`` tables
+(:mod:`auvopt.cli.constraint_tables`, ``docs/constraints.md``) and an ``[options]``
+table with ``planner``,
 ``objective``, ``time_price`` [J/s], ``solver``, ``grid``, ``max_iter``,
 ``hotel_power`` [W] and ``battery_wh`` [Wh]::
 
@@ -39,7 +41,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from auvopt.environment import Environment
+from auvopt.cli.constraint_tables import read_constraints
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, with_constraints
 from auvopt.environment.geo import GeoFrame
 from auvopt.environment.specs import build_environment
 from auvopt.errors import InvalidInput, MissingDependency
@@ -57,7 +61,8 @@ OPTION_KEYS = ("planner", "objective", "time_price", "solver", "grid", "max_iter
 """The keys of ``[options]``, named as the ``auvopt plan`` flags (``--max-iter``)."""
 
 _TEXT_KEYS = ("current", "seabed", "start")
-_TOP_KEYS = ("waypoint", "origin", *_TEXT_KEYS, "min_altitude", "avoid", "options")
+_TOP_KEYS = ("waypoint", "origin", *_TEXT_KEYS, "min_altitude", "avoid", "options",
+             "constraint")
 _CHOICES: Mapping[str, Sequence[str]] = {
     "planner": ("baseline", "nlp"), "objective": tuple(o.value for o in Objective),
     "solver": tuple(SOLVERS)}
@@ -85,6 +90,8 @@ class MissionFile:
         ``--avoid`` specs.
     options : dict
         The ``[options]`` given (keys of :data:`OPTION_KEYS`), checked for type and range.
+    constraints : tuple of Constraint
+        The ``[[constraint]]`` tables (:mod:`auvopt.cli.constraint_tables`).
     """
 
     path: str
@@ -97,12 +104,14 @@ class MissionFile:
     start: str | None = None
     avoid: tuple[str, ...] = ()
     options: dict[str, Any] = field(default_factory=dict)
+    constraints: tuple[Constraint, ...] = ()
 
     def environment(self) -> Environment:
-        """The environment of the specs (:func:`auvopt.environment.specs.build_environment`);
-        calm when the file gives none."""
-        return build_environment(self.current, self.seabed, self.min_altitude, self.avoid,
-                                 origin=self.origin, start=self.start)
+        """The environment of the specs (:func:`auvopt.environment.specs.build_environment`)
+        with the file's constraints; calm when the file gives none."""
+        env = build_environment(self.current, self.seabed, self.min_altitude, self.avoid,
+                                origin=self.origin, start=self.start)
+        return with_constraints(env, self.constraints) or env
 
 
 def _fail(path: str, where: str, problem: str) -> InvalidInput:
@@ -222,6 +231,8 @@ def _settings(path: str, data: Mapping[str, Any]) -> dict[str, Any]:
         out["origin"] = _origin(path, data["origin"])
     if "options" in data:
         out["options"] = _options(path, data["options"])
+    if "constraint" in data:
+        out["constraints"] = data["constraint"]  # parsed once the origin is known
     return out
 
 
@@ -334,6 +345,10 @@ def read_mission(path: str | Path, *, origin: tuple[float, float] | None = None
         settings["origin"] = origin
     if geo:
         settings.setdefault("origin", (rows[0][1], rows[0][2]))
+    if "constraints" in settings:
+        frame = None if settings.get("origin") is None else GeoFrame(*settings["origin"])
+        settings["constraints"] = read_constraints(name, settings["constraints"], frame)
+    if geo:
         return MissionFile(name, _project(name, rows, settings["origin"]), geo=True,
                            **settings)
     return MissionFile(name, _plane(name, rows), **settings)

@@ -85,6 +85,7 @@ def apply_mission_file(args: argparse.Namespace) -> None:
     origin = None if args.origin is None else parse_origin(args.origin)
     mission = read_mission(args.mission, origin=origin)
     args.waypoint = mission.waypoints
+    args.constraints = mission.constraints
     if args.origin is None and mission.origin is not None:
         args.origin = ",".join(repr(v) for v in mission.origin)
     for name in _ENV_TEXT:

@@ -16,7 +16,7 @@ from auvopt.environment.currents import (
     ShearCurrent,
     UniformCurrent,
 )
-from auvopt.environment.environment import Environment, check_environment
+from auvopt.environment.environment import Environment, check_environment, with_constraints
 from auvopt.environment.geo import GeoFrame
 from auvopt.environment.netcdf import load_current, load_current_and_land, load_seabed
 from auvopt.environment.ocean import load_ocean
@@ -45,4 +45,5 @@ __all__ = [
     "load_current_and_land",
     "load_ocean",
     "load_seabed",
+    "with_constraints",
 ]

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from auvopt.constraints.base import Constraint, check_constraints, clearance_matrix
 from auvopt.environment._base import Keyed
 from auvopt.environment._checks import FloatArray, as_points, nonnegative
 from auvopt.environment.currents import CurrentField, GriddedCurrent
@@ -18,7 +19,7 @@ from auvopt.environment.zones import Cylinder, Sphere, Zone
 from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.waypoint import Waypoint
 
-__all__ = ["Environment", "check_environment"]
+__all__ = ["Environment", "check_environment", "with_constraints"]
 
 
 def _zones(value: object) -> tuple[Cylinder | Sphere, ...]:
@@ -51,12 +52,17 @@ class Environment(Keyed):
         Minimum height above the seabed ``>= 0`` [m]; 0 by default.
     zones : sequence of Cylinder or Sphere
         No-go zones (stored as a tuple); none by default.
+    constraints : sequence of Constraint
+        The user's own and the library's position-and-time constraints
+        (:class:`~auvopt.constraints.Constraint`, ``docs/constraints.md``): each one's
+        clearance ``>= 0`` wherever the vehicle is; none by default.
     """
 
     current: CurrentField | None = None
     seabed: Seabed | None = None
     min_altitude: float = 0.0
     zones: tuple[Cylinder | Sphere, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
 
     def __post_init__(self) -> None:
         if self.current is not None and not isinstance(self.current, CurrentField):
@@ -68,20 +74,24 @@ class Environment(Keyed):
         object.__setattr__(self, "min_altitude",
                            nonnegative("Environment.min_altitude", self.min_altitude))
         object.__setattr__(self, "zones", _zones(self.zones))
+        object.__setattr__(self, "constraints", check_constraints(self.constraints))
 
     @property
     def key(self) -> tuple[Any, ...]:
-        """Content key: the keys of the current, seabed and zones plus ``min_altitude``."""
+        """Content key: the keys of the current, seabed, zones and constraints plus
+        ``min_altitude``."""
         return ("Environment",
                 None if self.current is None else self.current.key,
                 None if self.seabed is None else self.seabed.key,
                 self.min_altitude,
-                tuple(z.key for z in self.zones))
+                tuple(z.key for z in self.zones),
+                tuple(c.key for c in self.constraints))
 
     @property
     def is_calm(self) -> bool:
-        """True when nothing is set: no current, no seabed, no zones."""
-        return self.current is None and self.seabed is None and not self.zones
+        """True when nothing is set: no current, no seabed, no zones, no constraints."""
+        return (self.current is None and self.seabed is None and not self.zones
+                and not self.constraints)
 
     def floor(self, xy: ArrayLike) -> FloatArray:
         """Deepest allowed depth ``h(x, y) - min_altitude`` [m] at ``xy`` of shape ``(n, 2)``.
@@ -125,6 +135,26 @@ class Environment(Keyed):
                 c = float(zone.clearance(pos[i:i + 1])[0])
                 if c < 0.0:
                     raise _zone_error(i, zone, c)
+        self._check_constraints(waypoints, pos)
+
+    def _check_constraints(self, waypoints: Sequence[Waypoint], pos: FloatArray) -> None:
+        """InfeasibleMission for a timed waypoint where a constraint's clearance is below
+        ``-tolerance``: the vehicle must be there then, so no trajectory keeps it."""
+        timed = [i for i, w in enumerate(waypoints) if w.t is not None]
+        if not timed or not self.constraints:
+            return
+        t = np.array([float(waypoints[i].t) for i in timed])  # type: ignore[arg-type]
+        for c in self.constraints:
+            values = clearance_matrix(c, pos[timed], t)
+            bad = np.flatnonzero(np.any(values < -c.tolerance, axis=1))
+            if bad.size:
+                k = int(bad[0])
+                i, v = timed[k], float(np.min(values[k]))
+                raise InfeasibleMission(
+                    f"waypoint {i} at ({pos[i, 0]:g}, {pos[i, 1]:g}, {pos[i, 2]:g}) m, "
+                    f"t={t[k]:g} s breaks constraint {c.label!r}: clearance {v:g} < 0 "
+                    "(proof: the vehicle must be there at that time)",
+                    limit=c.label, value=v, bound=0.0, leg=max(i - 1, 0))
 
     def _check_extent(self, pos: FloatArray) -> None:
         """InvalidInput for a waypoint outside a gridded field's box, where the field
@@ -167,6 +197,27 @@ def _zone_error(i: int, zone: Zone, clearance: float) -> InfeasibleMission:
         f"waypoint {i} is inside no-go zone {zone.label!r}: clearance {clearance:g} m < 0 "
         f"(radius {zone.radius:g} m + margin {zone.margin:g} m)",
         limit="no_go_zone", value=clearance, bound=0.0, leg=max(i - 1, 0))
+
+
+def with_constraints(environment: Environment | None, constraints: object
+                     ) -> Environment | None:
+    """``environment`` with ``constraints`` (None or a sequence of
+    :class:`~auvopt.constraints.Constraint`) added to its own; unchanged when there are
+    none.
+
+    Raises
+    ------
+    InvalidInput
+        For an environment that is not one, or a constraint that is not one.
+    """
+    env = check_environment(environment)
+    extra = check_constraints(constraints)
+    if not extra:
+        return env
+    if env is None:
+        return Environment(constraints=extra)
+    return Environment(current=env.current, seabed=env.seabed, min_altitude=env.min_altitude,
+                       zones=env.zones, constraints=(*env.constraints, *extra))
 
 
 def check_environment(environment: object) -> Environment | None:

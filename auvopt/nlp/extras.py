@@ -18,9 +18,13 @@ Acceleration limits make the surge speed a state ``v_k`` with control ``a_k`` in
 ``[-max_deceleration, max_acceleration]``: ``v_{k+1} = v_k + h a_k``, and the interval's
 (mean) surge speed equals ``v_k + h a_k / 2``. The mission starts and ends at rest.
 
-Seabed and zones are enforced at the chord's points ``p + f h g`` for ``f = j/(n+1)``,
-``j = 0..n`` (``n`` = ``clearance_samples``; ``j = 0`` is the node): ``z <= floor(x, y)``
-and every zone's smooth clearance ``>= 0`` (which implies the exact clearance ``>= 0``).
+Seabed, zones and constraints are enforced at the chord's points ``p + f h g`` for
+``f = j/(n+1)``, ``j = 0..n`` (``n`` = ``clearance_samples``; ``j = 0`` is the node) and
+``f = 1/2`` (the flown attitude's knot at the chord's mid time, a verifier sample):
+``z <= floor(x, y)``, every zone's smooth clearance ``>= 0`` (which implies the exact
+clearance ``>= 0``) and every :class:`~auvopt.constraints.Constraint`'s ``symbolic(q, t)
+>= 0`` at the sample's time; a constraint's ``breakpoints`` ``t_b`` are also enforced at
+``clamp(t_b, t, t + h)`` on every interval.
 The verifier samples the same fractions, so what is enforced is what is checked.
 
 In a current the objective also carries ``w_S sum_k h (r_k - r_{k-1})^2`` (the previous
@@ -36,6 +40,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import casadi as ca
 
@@ -107,15 +112,18 @@ class Extras:
 
     @property
     def clearance(self) -> bool:
-        """Seabed or zones to keep clear of."""
+        """Seabed, zones or constraints to keep clear of."""
         env = self.environment
-        return env is not None and (env.seabed is not None or bool(env.zones))
+        return env is not None and (env.seabed is not None or bool(env.zones)
+                                    or bool(env.constraints))
 
     @property
     def fractions(self) -> list[float]:
-        """Chord fractions at which the clearance is enforced."""
+        """Chord fractions at which the clearance is enforced: ``j/(n+1)``, ``j = 0..n``,
+        and the mid-chord ``1/2``, where the flown attitude has a knot
+        (``docs/models.md`` §4.1) and so the verifier samples too."""
         n = self.samples
-        return [j / (n + 1.0) for j in range(n + 1)]
+        return sorted({j / (n + 1.0) for j in range(n + 1)} | {0.5})
 
 
 def extras_for(vehicle: Vehicle, model: KindModel, environment: Environment | None,
@@ -182,7 +190,21 @@ def extra_path(extras: Extras, model: KindModel, uc: ca.SX, ux: ca.SX, xs: ca.SX
                 g.append(zone.symbolic_clearance(q))
                 lo.append(0.0)
                 hi.append(math.inf)
+            for con in env.constraints:
+                _append_rows(g, lo, hi, con.symbolic(q, t_abs + f * h))
+        for con in env.constraints:
+            for tb in con.breakpoints:  # also where it changes (a window's end)
+                tc = ca.fmax(t_abs, ca.fmin(float(tb), t_abs + h))
+                _append_rows(g, lo, hi, con.symbolic(p_abs + (tc - t_abs) * ground, tc))
     return g, lo, hi
+
+
+def _append_rows(g: list[ca.SX], lo: list[float], hi: list[float], expr: Any) -> None:
+    """Add the rows of a constraint's ``symbolic`` value, each ``>= 0``."""
+    e = ca.vec(expr if isinstance(expr, ca.SX) else ca.SX(expr))
+    g.append(e)
+    lo.extend([0.0] * e.numel())
+    hi.extend([math.inf] * e.numel())
 
 
 def yaw_power(extras: Extras, uc: ca.SX, k_yaw: ca.SX, model: KindModel) -> ca.SX:

@@ -112,9 +112,46 @@ def _high_ground(env: Environment, pos: FloatArray, margin: float) -> Cylinder |
     return Cylinder(float(c[0]), float(c[1]), radius=max(radius, margin))
 
 
+#: rounds of the constraints' repairs (alternating projections onto their sets)
+REPAIR_ROUNDS = 20
+
+
+def _repaired(env: Environment, pos: FloatArray, times: FloatArray) -> FloatArray:
+    """A leg's nodes (its waypoints first and last, which stay) with the inner ones moved
+    by the constraints' :meth:`~auvopt.constraints.Constraint.repair` hooks (in turn,
+    :data:`REPAIR_ROUNDS` times: for convex sets the alternating projections approach
+    their intersection); the nodes no constraint applies to move by the displacement
+    interpolated in time between the active nodes and the waypoints."""
+    inner = np.array(pos[1:-1], dtype=float)
+    t_in = times[1:-1]
+    active = np.zeros(len(inner), dtype=bool)
+    for _ in range(REPAIR_ROUNDS):
+        changed = False
+        for c in env.constraints:
+            fixed = c.repair(inner, t_in)
+            if fixed is None:
+                continue
+            new, mask = np.asarray(fixed[0], dtype=float), np.asarray(fixed[1], dtype=bool)
+            changed |= bool(np.any(np.abs(new - inner) > 1e-9))
+            inner, active = new, active | mask
+        if not changed:
+            break
+    out = np.array(pos, dtype=float)
+    if not np.any(active):
+        return out
+    shift = inner - pos[1:-1]
+    ts = np.concatenate([times[:1], t_in[active], times[-1:]])
+    ds = np.vstack([np.zeros(3), shift[active], np.zeros(3)])
+    moved = np.column_stack([np.interp(t_in, ts, ds[:, j]) for j in range(3)])
+    out[1:-1] = np.where(active[:, None], inner, pos[1:-1] + moved)
+    return out
+
+
 def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[int, int]],
-               length_scale: float, guess: Guess | None = None) -> FloatArray:
-    """The guess path (absolute positions, shape (N+1, 3)) clear of the seabed and zones.
+               length_scale: float, guess: Guess | None = None,
+               times: FloatArray | None = None) -> FloatArray:
+    """The guess path (absolute positions, shape (N+1, 3)) clear of the seabed and zones,
+    and moved by the constraints' repairs (:func:`_repaired`; needs the node ``times``).
 
     ``leg_ends``: node index ranges ``(first, last)`` of each leg; the nodes at the ends
     (mission waypoints) are never moved.
@@ -126,6 +163,9 @@ def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[in
     margin = max(0.5, 0.02 * length_scale)
     for first, last in leg_ends:
         inner = slice(first + 1, last)
+        if env.constraints and times is not None and last > first + 1:
+            leg = slice(first, last + 1)
+            out[leg] = _repaired(env, out[leg], np.asarray(times, dtype=float)[leg])
         for zone in env.zones:
             out[inner] = _detour(zone, out[inner], out[first], out[last], guess.zone_side)
         if env.seabed is None:

@@ -94,7 +94,7 @@ def _guess_path(tr: Transcription, plan: BaselinePlan, phases: Sequence[Phase],
     for j, ph in enumerate(phases):
         legs.setdefault(ph.leg, []).extend([int(ends[j]), int(ends[j + 1])])
     leg_ends = [(min(v), max(v)) for v in legs.values()]
-    cleared = clear_path(env, pos, leg_ends, L, guess)
+    cleared = clear_path(env, pos, leg_ends, L, guess, times=tb)
     moved = np.any(np.abs(cleared - pos) > 1e-12, axis=1)
     att = att.copy()
     att[:, 0] = follow_path_yaw(cleared, att[:, 0], moved)
@@ -126,6 +126,10 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     T = max(1.0, float(tm[-1] - t0))
     base = plan.trajectory
     pos, att = _guess_path(tr, plan, phases, tb, origin, L, guess)
+    if ex.environment is not None and ex.environment.constraints:
+        # a constraint's repair can take the guess far from the waypoints (to a relay
+        # point between two acoustic nodes): scale by its extent too
+        L = max(L, float(np.max(np.abs(pos))))
     h = np.diff(tm)
     sign = np.array([phases[j].sign for j in s.phase_of_interval], dtype=float)
     cur = midpoint_current(ex.environment, pos + origin, tm)
@@ -139,6 +143,9 @@ def make_instance(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint],
     vel = np.diff(pos, axis=0) / h[:, None] - cur   # chords through the water
     u = m.guess_controls(vehicle, vel, np.diff(att, axis=0) / h[:, None], sign)
     e_ref = max(base.energy, 1e-9)
+    if ex.environment is not None and ex.environment.constraints:
+        # the baseline (a hold, say) can cost far less than any path that keeps them
+        e_ref = max(e_ref, float(np.dot(m.chord_power(vehicle, vel), h)))
     w_e, w_t, scale = _objective_weights(objective, time_price, e_ref, base.duration)
     w_s = (YAW_SMOOTHING[objective.value] * scale / (T * vehicle.max_yaw_rate**2)
            if ex.smooth_yaw else 0.0)

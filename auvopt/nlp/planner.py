@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from auvopt.environment import Environment, check_environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, check_environment, with_constraints
 from auvopt.errors import InfeasibleMission, InvalidInput, SolverError
 from auvopt.mission import validate_mission
 from auvopt.nlp.acceptance import (
@@ -174,13 +175,13 @@ class Planner:
 
     def plan(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
              objective: str | Objective = "energy", environment: Environment | None = None,
-             **options: Any) -> Trajectory:
+             *, constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
         """See :func:`auvopt.plan`."""
         obj = parse_objective(objective)
         opts = PlanOptions.from_kwargs(options)
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
-        env = check_environment(environment)
+        env = with_constraints(environment, constraints)
         relaxed, spent = plan_relaxed(self, vehicle, waypoints, obj, env, opts, options)
         if relaxed is not None:
             return relaxed
@@ -204,12 +205,13 @@ class Planner:
     def replan(self, trajectory: Trajectory, t: float, state: VehicleState, *,
                vehicle: Vehicle, mission: Sequence[Waypoint],
                objective: str | Objective = "energy", environment: Environment | None = None,
-               **options: Any) -> Trajectory:
+               constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
         """See :func:`auvopt.replan` (:mod:`auvopt.nlp.replan`)."""
         from auvopt.nlp.replan import replan_with
 
         return replan_with(self, trajectory, t, state, vehicle=vehicle, mission=mission,
-                           objective=objective, environment=environment, **options)
+                           objective=objective, environment=environment,
+                           constraints=constraints, **options)
 
     def _search(self, vehicle: Vehicle, obj: Objective, tries: list[tuple[Try, Prepared]],
                 env: Environment | None, deadline: float, exhaustive: bool) -> Trajectory:
@@ -284,7 +286,8 @@ def default_planner() -> Planner:
 
 
 def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objective = "energy",
-         *, environment: Environment | None = None, **options: Any) -> Trajectory:
+         *, environment: Environment | None = None,
+         constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
     """Optimal trajectory through waypoints: a CasADi NLP per vehicle kind.
 
     Parameters
@@ -304,6 +307,10 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
         ``z <= seabed(x, y) - min_altitude`` and outside every zone (margin included) at
         every checked point. Around zones the result is a local optimum: its ``message``
         says which side of them it passes.
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`: the
+        user's own, an operating area, an acoustic range or link; ``docs/constraints.md``),
+        added to the environment's own; each one's clearance ``>= 0`` on the whole path.
     **options
         :class:`~auvopt.nlp.options.PlanOptions` fields: ``grid`` (intervals per leg,
         default 40), ``solver`` (``"ipopt"``, ``"fatrop"``, ``"sqp-osqp"``),
@@ -327,7 +334,8 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
     InfeasibleMission
         Only with a proof stated in the message (``docs/models.md`` §6): a waypoint
         outside the depth envelope, below the seabed's floor (``limit="seabed"``) or
-        inside a no-go zone (``limit="no_go_zone"``); a leg whose mean speed breaks a
+        inside a no-go zone (``limit="no_go_zone"``), or where a constraint's clearance is
+        negative at its time (``limit`` the constraint's name); a leg whose mean speed breaks a
         bound of the kind (reported for a fixed arrival as ``limit="arrival_time"`` with
         ``earliest_arrival``); a current that cannot be beaten; a battery below the
         least energy (``limit="battery"``).
@@ -335,4 +343,5 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
         Every try failed and no guess can stand in; the message names what was tried
         and what each guess breaks.
     """
-    return default_planner().plan(vehicle, waypoints, objective, environment, **options)
+    return default_planner().plan(vehicle, waypoints, objective, environment,
+                                  constraints=constraints, **options)

@@ -1,9 +1,10 @@
-"""Plan first without the seabed and no-go zones (``docs/environment.md``): a relaxation.
+"""Plan first without the seabed, no-go zones and constraints (``docs/environment.md``,
+``docs/constraints.md``): a relaxation.
 
 The clearance rows of a seabed or a zone are evaluated at every interval's samples
 whether or not they bind, and cost most of the solve time where they never do (5.6x the
 wall time on the eddy missions of ``benchmarks/ocean_missions.py``). So when the
-environment has either, :func:`plan_relaxed` first solves the same mission in the same
+environment has any of them, :func:`plan_relaxed` first solves the same mission in the same
 current without them and accepts that result only if it passes
 :func:`auvopt.verify.verify` in the full environment (with the same clearance samples).
 A local optimum of the relaxed problem that is feasible for the full one is a local
@@ -37,15 +38,15 @@ __all__ = ["RELAXED_NOTE", "RELAXED_SHARE", "plan_relaxed"]
 #: the share of ``max_wall_time`` the relaxed solve may use
 RELAXED_SHARE = 1 / 3
 #: what the message of a result planned this way says
-RELAXED_NOTE = ("planned without the seabed and zone constraints, which do not bind: the "
-                "result passes verify in the full environment")
+RELAXED_NOTE = ("planned without the seabed, zone and user constraints, which do not bind: "
+                "the result passes verify in the full environment")
 
 
 def plan_relaxed(planner: Planner, vehicle: Vehicle, waypoints: Sequence[Waypoint],
                  objective: Objective, env: Environment | None, opts: PlanOptions,
                  options: dict[str, Any]) -> tuple[Trajectory | None, float]:
     """The relaxed plan if it verifies in ``env`` (else None), and the wall time spent."""
-    if env is None or (env.seabed is None and not env.zones):
+    if env is None or (env.seabed is None and not env.zones and not env.constraints):
         return None, 0.0
     # the waypoints against the full environment first (a waypoint on land is refused
     # before any solve); prepare() checks the relaxed one again

@@ -29,7 +29,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from auvopt.environment import Environment, check_environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput, SolverError
 from auvopt.mission import validate_mission
 from auvopt.nlp.acceptance import accept, checked_mission
@@ -202,10 +203,11 @@ def _old_plan_prepared(trajectory: Trajectory, t: float, state: VehicleState,
 def replan_with(planner: Planner, trajectory: Trajectory, t: float, state: VehicleState, *,
                 vehicle: Vehicle, mission: Sequence[Waypoint],
                 objective: str | Objective = "energy", environment: Environment | None = None,
-                **options: Any) -> Trajectory:
+                constraints: Sequence[Constraint] | None = None, **options: Any
+                ) -> Trajectory:
     """:func:`replan` with a given planner (and its cache of built NLPs)."""
     obj, opts = parse_objective(objective), PlanOptions.from_kwargs(options)
-    env = check_environment(environment)
+    env = with_constraints(environment, constraints)
     if not isinstance(trajectory, Trajectory):
         raise InvalidInput(f"trajectory must be a Trajectory, got {type(trajectory).__name__}")
     if not isinstance(state, VehicleState):
@@ -239,7 +241,8 @@ def replan_with(planner: Planner, trajectory: Trajectory, t: float, state: Vehic
 
 def replan(trajectory: Trajectory, t: float, state: VehicleState, *, vehicle: Vehicle,
            mission: Sequence[Waypoint], objective: str | Objective = "energy",
-           environment: Environment | None = None, **options: Any) -> Trajectory:
+           environment: Environment | None = None,
+           constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
     """Re-plan the rest of a mission from the vehicle's actual state at time ``t``.
 
     Parameters
@@ -260,6 +263,9 @@ def replan(trajectory: Trajectory, t: float, state: VehicleState, *, vehicle: Ve
         As in :func:`auvopt.plan`.
     environment : Environment, optional
         What to plan in (a forecast current, seabed, zones), as in :func:`auvopt.plan`.
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own.
     **options
         :class:`~auvopt.nlp.options.PlanOptions` fields; ``max_wall_time`` [s] bounds
         the solves of the call together.
@@ -288,4 +294,4 @@ def replan(trajectory: Trajectory, t: float, state: VehicleState, *, vehicle: Ve
 
     return replan_with(default_planner(), trajectory, t, state, vehicle=vehicle,
                        mission=mission, objective=objective, environment=environment,
-                       **options)
+                       constraints=constraints, **options)

@@ -11,6 +11,7 @@ from auvopt.nlp.solvers import SolveResult
 from auvopt.nlp.transcription import Transcription
 from auvopt.trajectory import GridData, Status, Trajectory
 from auvopt.vehicle import Vehicle
+from auvopt.vehicle.power import yaw_energy
 from auvopt.waypoint import Waypoint
 
 __all__ = ["COLLAPSED", "kept_nodes", "to_trajectory"]
@@ -61,10 +62,14 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
     intervals of phases shrunk to nothing (:func:`kept_nodes`) and build the result; None
     when the node times still do not increase.
 
-    Energy is recomputed from the chords, ``sum_k h_k (P(v_k) + k_yaw |r_k|^3) + P_hotel T``
-    with the kind's numpy power law (:meth:`~auvopt.nlp.models.KindModel.chord_power`) and
+    Energy is recomputed from the chords, ``sum_k h_k P(v_k) + E_yaw + P_hotel T``
+    with the kind's numpy power law (:meth:`~auvopt.nlp.models.KindModel.chord_power`),
     ``v_k`` the chord's velocity through the water (ground velocity minus the current at
-    its midpoint). Each interval is labelled by its ground velocity and yaw rate
+    its midpoint) and ``E_yaw`` the yaw power of the flown attitude knots
+    (:func:`~auvopt.vehicle.power.yaw_energy`; at most the NLP's own
+    ``sum_k h_k k_yaw |r_k|^3``, ``docs/models.md`` §4.1). The grid's node attitudes are
+    the flown ones (the knots at the node times), not the NLP's auxiliary node values.
+    Each interval is labelled by its ground velocity and yaw rate
     (:meth:`~auvopt.nlp.models.KindModel.labels`).
     """
     s, m, lay = tr.structure, tr.structure.model, tr.layout
@@ -85,14 +90,14 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
         return None
     ground = np.diff(pos, axis=0) / h[:, None]
     vel = ground - midpoint_current(s.extras.environment, pos, times)
-    yaw = att[:, 0]
-    rates = np.diff(yaw) / h
-    power = m.chord_power(vehicle, vel) + vehicle.k_yaw * np.abs(rates) ** 3
-    energy = float(np.dot(power, h)) + vehicle.hotel_power * float(times[-1] - times[0])
+    rates = np.diff(att[:, 0]) / h
     controls = U[:, lay.model_controls] * 1.0
+    knots = m.attitude_knots(times, att, controls)
+    energy = (float(np.dot(m.chord_power(vehicle, vel), h)) + yaw_energy(vehicle, knots.tolist())
+              + vehicle.hotel_power * float(times[-1] - times[0]))
     grid = GridData(
         times=times,
-        states=np.column_stack([pos, att]),
+        states=np.column_stack([pos, _flown_node_attitude(m.n_att, times, knots)]),
         controls=controls,
         state_names=("x", "y", "z", *m.attitude_names),
         control_names=m.control_names,
@@ -105,8 +110,17 @@ def to_trajectory(tr: Transcription, inst: Instance, vehicle: Vehicle, res: Solv
         status=status,
         vehicle=vehicle.name,
         planner="nlp",
-        attitude_knots=m.attitude_knots(times, att, controls),
+        attitude_knots=knots,
         message=f"{res.solver}: {res.return_status} after {res.iterations} iterations",
         grid=grid,
         solver=res.stats(),
     )
+
+
+def _flown_node_attitude(n_att: int, times: FloatArray, knots: FloatArray) -> FloatArray:
+    """The flown attitude (n_att columns: yaw, then pitch) at each node time: the first
+    knot at that time (a glider's pitch jumps there: the interval that ends at the node
+    keeps its angle, except at the start)."""
+    idx = np.searchsorted(knots[:, 0], times, side="left")
+    out: FloatArray = knots[idx][:, 1:1 + n_att]
+    return out

@@ -55,17 +55,17 @@ def choose_views(trajectories: Sequence[Trajectory], environment: Environment | 
     """The informative 2-D views: ``("xy",)``, ``("xz",)`` or ``("xy", "xz")``.
 
     Plan view when some path's horizontal distance from its start-to-stop chord exceeds
-    ``max(MIN_SPAN, 1 % of the path's extent)`` or the environment has zones or a
-    current; depth profile when some path's depth span exceeds the same threshold or a
-    seabed is given. Neither: the profile for a path deeper than it is long, else the
-    plan view.
+    ``max(MIN_SPAN, 1 % of the path's extent)`` or the environment has zones, a
+    current or a constraint with an outline; depth profile when some path's depth span
+    exceeds the same threshold or a seabed is given. Neither: the profile for a path
+    deeper than it is long, else the plan view.
     """
     xyz = [sample_path(t) for t in trajectories]
     extent = max(float(np.ptp(p, axis=0).max()) for p in xyz)
     threshold = max(MIN_SPAN, _SHARE * extent)
     env = environment or Environment()
     plan = any(_lateral_offset(p) > threshold for p in xyz) or bool(env.zones) or (
-        env.current is not None)
+        env.current is not None) or any(c.outline() for c in env.constraints)
     profile = any(float(np.ptp(p[:, 2])) > threshold for p in xyz) or env.seabed is not None
     if plan and profile:
         return ("xy", "xz")
@@ -108,6 +108,16 @@ def _draw_zones_xy(ax: Any, env: Environment) -> None:
         r = z.radius + z.margin
         ax.add_patch(Circle((z.x, z.y), r, color="C3", alpha=0.25, lw=0, label=None))
         ax.annotate(z.label, (z.x, z.y), ha="center", va="center", fontsize=7, color="C3")
+
+
+def _draw_constraints_xy(ax: Any, env: Environment) -> None:
+    """Every constraint's :meth:`~auvopt.constraints.Constraint.outline`, one colour and
+    legend entry each."""
+    for k, c in enumerate(env.constraints):
+        for j, line in enumerate(c.outline()):
+            xy = np.asarray(line, dtype=float).reshape(-1, 2)
+            ax.plot(xy[:, 0], xy[:, 1], ls="--", lw=1.0, color=f"C{(k + 4) % 10}",
+                    label=c.label if j == 0 else None)
 
 
 def _draw_zones_xz(ax: Any, env: Environment, zlim: tuple[float, float]) -> None:
@@ -163,9 +173,12 @@ def _paths(ax: Any, trajectories: Sequence[Trajectory], i: int, j: int) -> None:
 
 
 def _draw_xy(ax: Any, trajectories: Sequence[Trajectory], env: Environment) -> None:
-    pts = np.vstack([sample_path(t) for t in trajectories])
+    pts = np.vstack([sample_path(t)[:, :2] for t in trajectories]
+                    + [np.asarray(o, dtype=float).reshape(-1, 2)
+                       for c in env.constraints for o in c.outline()])
     xlim, ylim = _widened(_limits(pts[:, 0]), _limits(pts[:, 1]))
     _draw_zones_xy(ax, env)
+    _draw_constraints_xy(ax, env)
     _draw_current(ax, env, trajectories, xlim, ylim)
     _paths(ax, trajectories, 0, 1)
     ax.set(xlim=xlim, ylim=ylim, xlabel="x (east) [m]", ylabel="y (north) [m]",
@@ -210,8 +223,9 @@ def plot_trajectory(trajectories: Trajectory | Sequence[Trajectory],
     Paths are sampled densely with :meth:`Trajectory.positions` (plus the waypoint times);
     baselines are dashed; the first trajectory's waypoints are marked. With an
     ``environment``: zones (grown by their margins) as discs in the plan view and as
-    their x-z sections in the profile; the seabed depth under the first path, filled, in
-    the profile; current arrows at the first path's mean depth and start time in the plan
+    their x-z sections in the profile; every constraint's outline (an operating area, an
+    acoustic node's range) dashed in the plan view; the seabed depth under the first path,
+    filled, in the profile; current arrows at the first path's mean depth and start time in the plan
     view.
 
     Parameters

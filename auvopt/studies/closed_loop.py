@@ -36,7 +36,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.analysis.drift import fly
-from auvopt.environment import Environment, check_environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, check_environment, with_constraints
 from auvopt.errors import InfeasibleMission, InvalidInput, SolverError
 from auvopt.nlp.guess_env import midpoint_current
 from auvopt.nlp.planner import Planner, default_planner
@@ -254,7 +255,9 @@ def closed_loop(vehicle: Vehicle, mission: Sequence[Waypoint],
                 truth_env: Environment | None, forecast_env: Environment | None,
                 replan_every: float = 20.0, *, min_horizon: float = 10.0,
                 replan_wall_time: float = 10.0, max_step: float = 1.0,
-                planner: Planner | None = None, **options: Any) -> ClosedLoopResult:
+                planner: Planner | None = None,
+                constraints: Sequence[Constraint] | None = None, **options: Any
+                ) -> ClosedLoopResult:
     """Open loop against closed loop: plan with the forecast, fly in the truth.
 
     Parameters
@@ -266,6 +269,9 @@ def closed_loop(vehicle: Vehicle, mission: Sequence[Waypoint],
         The true environment: its current moves the simulated vehicle.
     forecast_env : Environment or None
         What every plan is made with (current, seabed, zones).
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own.
     replan_every : float
         Re-plan period [s], > 0.
     min_horizon : float
@@ -297,7 +303,8 @@ def closed_loop(vehicle: Vehicle, mission: Sequence[Waypoint],
     period = _check_period("replan_every", replan_every)
     horizon = _check_period("min_horizon", min_horizon)
     wall = _check_period("replan_wall_time", replan_wall_time)
-    truth, forecast = check_environment(truth_env), check_environment(forecast_env)
+    truth = check_environment(truth_env)
+    forecast = with_constraints(forecast_env, constraints)
     pl = default_planner() if planner is None else planner
     plan = pl.plan(vehicle, mission, environment=forecast, **options)
     goal = np.array(mission[-1].position, dtype=float)

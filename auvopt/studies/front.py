@@ -14,7 +14,8 @@ from typing import IO, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from auvopt.environment import Environment, check_environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput, import_optional
 from auvopt.nlp.options import PlanOptions
 from auvopt.nlp.planner import default_planner, plan
@@ -312,7 +313,9 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
              horizon: float | None = None, engine: str = "auto", workers: int | None = None,
              scheduler: object = None, progress: bool | None = None,
              warm_solver: str = "ipopt", warm: bool = True, chunk_size: int = 25,
-             environment: Environment | None = None, **options: Any) -> TradeoffResult:
+             environment: Environment | None = None,
+             constraints: Sequence[Constraint] | None = None, **options: Any
+             ) -> TradeoffResult:
     """Energy-optimal trajectories of one leg for a range of arrival times.
 
     Each point minimises ``E = integral (P + P_hotel) dt`` [J] with the arrival fixed at
@@ -350,6 +353,9 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     environment : Environment, optional
         Currents, seabed and no-go zones (see :func:`auvopt.plan`); the earliest arrival
         and every point are planned in it.
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own.
     **options
         :class:`~auvopt.nlp.options.PlanOptions` (``grid``, ``solver``, ...).
 
@@ -359,7 +365,7 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
         Infeasible times are kept, with status ``"infeasible"``.
     """
     opts = PlanOptions.from_kwargs(options)
-    env = check_environment(environment)
+    env = with_constraints(environment, constraints)
     parse_engine(engine, scheduler, 0)  # reject bad arguments before any solve
     check_leg(start, stop)
     check_workers(workers)

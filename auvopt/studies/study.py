@@ -15,7 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from auvopt.environment import Environment, check_environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput
 from auvopt.nlp.options import PlanOptions
 from auvopt.nlp.sweep import SweepPoint
@@ -127,7 +128,8 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
           arrival_times: Sequence[float] | None = None, *, n: int = 20,
           engine: str = "auto", workers: int | None = None, scheduler: object = None,
           chunk_size: int = 25, progress: bool | None = None, warm_solver: str = "ipopt",
-          environment: Environment | None = None, **options: Any) -> StudyResult:
+          environment: Environment | None = None,
+          constraints: Sequence[Constraint] | None = None, **options: Any) -> StudyResult:
     """Energy-vs-arrival-time fronts of every vehicle on every mission.
 
     Parameters
@@ -144,6 +146,9 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
         Arrival times per task (each task warm-starts along its chunk).
     environment : Environment, optional
         Currents, seabed and no-go zones, shared by every mission (see :func:`auvopt.plan`).
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own.
     **options
         :class:`~auvopt.nlp.options.PlanOptions`.
 
@@ -152,7 +157,7 @@ def study(vehicles: Sequence[Vehicle], missions: Mapping[str, Mission] | Sequenc
     StudyResult
     """
     opts = PlanOptions.from_kwargs(options)
-    env = check_environment(environment)
+    env = with_constraints(environment, constraints)
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise InvalidInput(f"chunk_size must be a positive integer, got {chunk_size!r}")
     named = _named(missions)

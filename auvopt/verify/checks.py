@@ -63,17 +63,20 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from auvopt.environment import Environment
+from auvopt.constraints import Constraint
+from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import TorpedoParams, Vehicle
 from auvopt.verify import environment as venv
+from auvopt.verify.constraints import check_constraints
 from auvopt.verify.core import (
     DEFAULT_TOLERANCES,
     FloatArray,
     Tolerances,
     make_segments,
 )
+from auvopt.verify.course import check_course
 from auvopt.verify.energy import check_energy, recompute_energy
 from auvopt.verify.mission import (
     check_depth,
@@ -138,6 +141,7 @@ def verify(
     environment: Environment | None = None,
     initial_attitude: tuple[float, float] | None = None,
     initial_speed: float = 0.0,
+    constraints: Sequence[Constraint] | None = None,
 ) -> VerificationReport:
     """Check a trajectory densely against the vehicle's limits and the mission.
 
@@ -181,7 +185,11 @@ def verify(
       ``|d angle| <= rate * dt (1 + rate_rtol) + angle`` between knots with ``dt > 0``;
       ``yaw_jump`` (all kinds), ``pitch_jump`` (torpedo, except at
       ``allowed_pitch_jumps``): a jump larger than ``angle``; ``min_turn_radius``
-      (torpedo, R > 0): ``|r| <= |v| / R`` on moving intervals.
+      (torpedo, R > 0): ``|r| <= |v| / R`` on moving intervals; ``yaw_course`` (all kinds,
+      horizontally moving segments) and ``pitch_course`` (torpedo, glider; moving
+      segments): at every sample of the segment (ends, mid, interior points, knots inside)
+      the angle lies between the segment's course and that of the segment it meets on
+      that half, ``heading_align`` slack (:mod:`auvopt.verify.course`).
     - ``max_acceleration`` / ``max_deceleration`` (hover, torpedo; when
       ``vehicle.max_acceleration`` / ``max_deceleration`` is finite): on the surge speeds
       ``s`` (mean speed through the water of each timed segment; torpedo ``|v_w|``,
@@ -195,6 +203,9 @@ def verify(
       minus ``min_altitude``; ``no_go_zone`` (per zone): exact clearance
       ``>= -position * max(1, max |coordinate|)`` at the same samples. The worst sample
       per segment is reported; the zone is named in the detail.
+    - a constraint (environment's or ``constraints``; named by its ``label``): every
+      column of its numeric ``clearance(p, t) >= -tolerance`` at the same samples and at
+      its ``breakpoints``; the worst sample per segment is reported.
     - ``finite`` also flags a segment whose midpoint current is not finite.
     - ``energy``: ``|E_claimed - E| <= energy_rtol * max(1, |E|)`` with ``E`` recomputed
       as ``sum P dt + P_hotel * duration + E_yaw`` (hover ``k_heave|w|^3 +
@@ -228,6 +239,11 @@ def verify(
     initial_speed : float, optional
         Surge speed [m/s] before the first segment for the acceleration limits; 0 (at
         rest) by default.
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own: each one's numeric
+        ``clearance >= -tolerance`` at every clearance sample and at its breakpoints; a
+        violation is named after the constraint.
 
     Returns
     -------
@@ -243,7 +259,8 @@ def verify(
     """
     jumps = _validate_args(mission, tol, allowed_pitch_jumps, samples_per_segment)
     _validate_initial(initial_attitude, initial_speed)
-    env = venv.active_environment(environment)
+    env = venv.active_environment(with_constraints(
+        venv.active_environment(environment), constraints))
     out = check_waypoints_finite(trajectory)
     if out:
         return make_report(out, math.nan, math.nan, 0)
@@ -261,8 +278,9 @@ def verify(
     out += mission_violations
     out += check_depth(vehicle, trajectory, samples, tol)
     if env is not None:
-        out += venv.check_clearance(env, *venv.clearance_samples(
-            times, points, knots[:, 0], samples_per_segment), tol)
+        clear = venv.clearance_samples(times, points, knots[:, 0], samples_per_segment)
+        out += venv.check_clearance(env, *clear, tol)
+        out += check_constraints(env.constraints, trajectory, *clear)
     out += check_resimulation(trajectory, seg, interior, seg_of, tol)
     out += check_position_jumps(seg)
     att = attitude_mid(trajectory, water) if knots_ok else None
@@ -271,6 +289,7 @@ def verify(
     if knots_ok:
         out += check_initial_attitude(vehicle, trajectory, mission, tol, initial_attitude)
         out += check_attitude(vehicle, trajectory, tol, jumps)
+        out += check_course(vehicle, trajectory, water, tol, samples_per_segment)
         if isinstance(vehicle.model, TorpedoParams) and vehicle.model.min_turn_radius > 0:
             out += check_turn_radius(vehicle.model, trajectory, water, tol)
     energy = recompute_energy(vehicle, trajectory, water, tol)

@@ -107,7 +107,9 @@ class Tolerances:
         ``E <= battery_capacity + energy_rtol * max(1, battery_capacity)`` [J]. Default 1e-6.
     heading_align : float
         Yaw (and pitch, for torpedo and glider) against the direction of motion, wrapped
-        difference at the segment's mid time [rad]. Default 1e-4.
+        difference at the segment's mid time [rad]; also the slack of the attitude
+        outside the courses of a segment and its neighbours at every other sample
+        (:mod:`auvopt.verify.course`). Default 1e-4.
     still_speed : float
         A segment whose speed (through the water, with a current) is at most this
         is a hold [m/s]. Default 1e-9.

@@ -231,7 +231,7 @@ def test_hover_negative_depth() -> None:
 def test_hover_moving_sideways() -> None:
     # rotates to +90 deg during the dive (within the yaw rate), then surges east
     knots = [(0.0, 0.0, 0.0), (10.0, math.pi / 2, 0.0), (200.0, math.pi / 2, 0.0)]
-    assert names(typhoon(knots=knots)) == {"heading_align"}
+    assert names(typhoon(knots=knots)) == {"heading_align", "yaw_course"}
 
 
 def test_hover_may_turn_on_the_spot_at_max_rate() -> None:
@@ -413,7 +413,7 @@ def test_torpedo_too_steep() -> None:
 def test_torpedo_pitch_not_along_velocity() -> None:
     knots = [(0.0, 0.0, 0.0), (T_HOLD, 0.0, P_REMUS + 0.01), (200.0, 0.0, P_REMUS + 0.01),
              (200.0, 0.0, 0.0)]
-    assert names(remus(knots=knots)) == {"pitch_align"}
+    assert names(remus(knots=knots)) == {"pitch_align", "pitch_course"}
 
 
 def test_torpedo_pitch_rate_too_high() -> None:
@@ -542,7 +542,7 @@ def test_glider_too_much_buoyancy() -> None:
 
 
 def test_glider_pitch_not_along_glide() -> None:
-    assert names(glider(1.0, 0.2, pitch=0.9)) == {"pitch_align"}
+    assert names(glider(1.0, 0.2, pitch=0.9)) == {"pitch_align", "pitch_course"}
 
 
 def test_glider_hold_with_pitch_jump_and_turn_passes() -> None:
@@ -594,7 +594,7 @@ def test_looser_tolerance_accepts_small_heading_error() -> None:
     rows = [(0.0, 0.0, 0.0, 0.0), (T_DIVE, 0.0, 0.0, 40.0), (200.0, 15.0, 0.01, 40.0)]
     # course and first destination at atan(0.01/15) = 6.7e-4 rad, yaw 0
     strict = typhoon(rows, knots)
-    assert names(strict) == {"heading_align", "initial_yaw"}
+    assert names(strict) == {"heading_align", "initial_yaw", "yaw_course"}
     loose = typhoon(rows, knots, tol=Tolerances(heading_align=1e-3))
     assert loose.passed
 

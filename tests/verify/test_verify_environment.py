@@ -103,14 +103,14 @@ def test_crab_heading_in_cross_current_passes() -> None:
     assert rep.energy == pytest.approx(CRAB_ENERGY, rel=REL)
     # in still water the same path drifts sideways without pointing there, and costs less
     still = check(CRAB_ROWS, knots, CRAB_ENERGY, REMUS)
-    assert names(still) == {"heading_align", "energy"}
+    assert names(still) == {"heading_align", "energy", "yaw_course"}
 
 
 def test_ground_heading_in_cross_current_fails_heading_align() -> None:
     knots = [(0.0, 0.0, 0.0), (2.0, GROUND, 0.0), (52.0, GROUND, 0.0)]
     rep = check(CRAB_ROWS, knots, CRAB_ENERGY, REMUS, CROSS)
-    assert names(rep) == {"heading_align"}
-    (v,) = rep.violations
+    assert names(rep) == {"heading_align", "yaw_course"}
+    (v,) = [v for v in rep.violations if v.name == "heading_align"]
     assert v.value == pytest.approx(abs(GROUND - CRAB), rel=REL_ANGLE)  # 0.2447 rad
     assert v.bound == 1e-4
     assert v.time == pytest.approx(27.0, rel=REL)  # the transit's mid time
@@ -148,7 +148,7 @@ def test_hover_holding_position_against_current_draws_surge_power() -> None:
     assert zero.violations[0].value == pytest.approx(energy, rel=REL)
     # a hover surges along its yaw: pointing anywhere else fails
     askew = check(rows, [(0.0, 0.0, 0.0), (100.0, 0.0, 0.0)], energy, TYPHOON, env)
-    assert names(askew) == {"heading_align"}
+    assert names(askew) == {"heading_align", "yaw_course"}
     assert askew.violations[0].value == pytest.approx(abs(into), rel=REL_ANGLE)
 
 
@@ -168,7 +168,7 @@ def test_drifting_segment_is_a_hold() -> None:
     assert names(held) == {"min_speed"} and held.violations[0].value == 0.0
     # over the ground the same path moves at 0.5 m/s: too slow, yaw off course, 562.5 J more
     still = check(rows, knots, 200.0, veh)
-    assert names(still) == {"min_speed", "heading_align", "energy"}
+    assert names(still) == {"min_speed", "heading_align", "energy", "yaw_course"}
     assert still.energy == pytest.approx(200.0 + 45.0 * 0.5**3 * 100.0, rel=REL)
     # a torpedo with a turn radius cannot turn without moving through the water
     radius = check(rows, knots, 200.0, veh.with_options(min_speed=0.0, min_turn_radius=5.0),

@@ -28,6 +28,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
+from auvopt.nlp.attitude import flown_knots
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Kind, Vehicle
 
@@ -179,9 +180,10 @@ class KindModel:
     def attitude_knots(self, times: FloatArray, att: FloatArray, controls: FloatArray
                        ) -> FloatArray:
         """``Trajectory.attitude_knots`` (rows ``t, yaw, pitch``) of a solution with node
-        times (N+1,), node attitudes (N+1, n_att) and interval controls (N, n_u): the yaw
-        linear between nodes, the pitch 0."""
-        return np.column_stack([times, att[:, 0], np.zeros_like(times)])
+        times (N+1,), node attitudes (N+1, n_att) and interval controls (N, n_u): the
+        flown yaw through the chords' mid-time directions
+        (:func:`auvopt.nlp.attitude.flown_knots`, ``docs/models.md`` §4.1), the pitch 0."""
+        return flown_knots(times, att[:, 0])
 
     def labels(self, vel: FloatArray, yaw_rate: FloatArray) -> list[str]:
         """The action that starts each interval, from its ground velocity ``vel`` (N, 3)

@@ -23,6 +23,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from auvopt.nlp.attitude import flown_knots
 from auvopt.nlp.models.base import (
     INF,
     Bounds2,
@@ -183,11 +184,11 @@ class GliderModel(KindModel):
 
     def attitude_knots(self, times: FloatArray, att: FloatArray, controls: FloatArray
                        ) -> FloatArray:
-        """The yaw linear between nodes; the glide angle, a control, constant on each
-        interval (a jump at every node)."""
+        """The flown yaw through the chords' mid-time directions
+        (:func:`auvopt.nlp.attitude.flown_knots`); the glide angle, a control, constant on
+        each interval (a jump at every node)."""
         theta = controls[:, self.control("theta")]
-        return np.column_stack([np.repeat(times, 2)[1:-1], np.repeat(att[:, 0], 2)[1:-1],
-                                np.repeat(theta, 2)])
+        return flown_knots(times, att[:, 0], pitch_per_interval=theta)
 
     def no_motion_reason(self, vehicle: Vehicle) -> str:
         """No steady glide at any pitch of the band: each needs a speed above the stall

@@ -19,6 +19,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from auvopt.nlp.attitude import flown_knots
 from auvopt.nlp.models.base import INF, Bounds2, FloatArray, KindModel, direction, kind_params
 from auvopt.vehicle import Kind, TorpedoParams, Vehicle
 
@@ -87,8 +88,9 @@ class TorpedoModel(KindModel):
 
     def attitude_knots(self, times: FloatArray, att: FloatArray, controls: FloatArray
                        ) -> FloatArray:
-        """Yaw and pitch both linear between the nodes (the pitch is a state)."""
-        return np.column_stack([times, att[:, 0], att[:, 1]])
+        """The flown yaw and pitch (the pitch is a state), each through the chords'
+        mid-time directions (:func:`auvopt.nlp.attitude.flown_knots`)."""
+        return flown_knots(times, att[:, 0], pitch=att[:, 1])
 
     def speed_limits(self, vehicle: Vehicle, w: FloatArray
                      ) -> list[tuple[str, str, float, float]]:

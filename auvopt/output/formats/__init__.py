@@ -15,9 +15,10 @@ formats: they need the geographic origin of the plane
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import IO
 
+from auvopt.constraints import Constraint
 from auvopt.errors import InvalidInput
 from auvopt.output.files import write_text
 from auvopt.output.formats.common import Origin, Start, need_origin
@@ -59,15 +60,21 @@ def check_format(fmt: str, origin: Origin | None) -> None:
 
 def render(traj: Trajectory, format: str, *, origin: Origin | None = None,
            start: Start | None = None, dt: float | None = None,
-           tolerance: float | None = None) -> str:
+           tolerance: float | None = None,
+           constraints: Sequence[Constraint] | None = None) -> str:
     """The text of :func:`export`, not written anywhere."""
     check_format(format, origin)
+    if constraints and format in ("geojson", "kml"):
+        writer = to_geojson if format == "geojson" else to_kml
+        return writer(traj, origin, dt=dt, tolerance=tolerance, start=start,
+                      constraints=constraints)
     return FORMATS[format](traj, origin, start, dt, tolerance)
 
 
 def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
            origin: Origin | None = None, start: Start | None = None,
-           dt: float | None = None, tolerance: float | None = None) -> str:
+           dt: float | None = None, tolerance: float | None = None,
+           constraints: Sequence[Constraint] | None = None) -> str:
     """Write the trajectory in a mission format.
 
     Parameters
@@ -90,6 +97,9 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
     tolerance : float, optional
         First thin the trajectory to the fewest waypoints within this many metres at any
         time (:func:`auvopt.output.thinning.thin`).
+    constraints : sequence of Constraint, optional
+        GeoJSON and KML draw their outlines (an operating area, an acoustic node's range);
+        the other formats carry none.
 
     Returns
     -------
@@ -104,4 +114,4 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
         If the file cannot be written.
     """
     return write_text(render(traj, format, origin=origin, start=start, dt=dt,
-                             tolerance=tolerance), path_or_stream)
+                             tolerance=tolerance, constraints=constraints), path_or_stream)

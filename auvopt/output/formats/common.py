@@ -10,19 +10,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from datetime import UTC, datetime, timedelta
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from auvopt.constraints import Constraint, check_constraints
 from auvopt.environment.geo import GeoFrame
 from auvopt.errors import InvalidInput
 from auvopt.output.document import number
 from auvopt.output.thinning import thin
 from auvopt.trajectory import Trajectory
 
-__all__ = ["MAX_SAMPLES", "Origin", "Start", "Track", "geo_positions", "iso_time",
+__all__ = ["MAX_SAMPLES", "Origin", "Start", "Track", "constraint_lines", "geo_positions",
+           "iso_time",
            "map_inputs", "need_origin", "start_epoch", "stays", "summary", "track"]
 
 FloatArray = NDArray[np.float64]
@@ -172,6 +175,19 @@ def geo_positions(frame: GeoFrame, points: FloatArray) -> list[tuple[float, floa
     map formats write them."""
     lat, lon = frame.to_geo(points[:, 0], points[:, 1])
     return [(float(lo), float(la), 0.0 - float(z)) for la, lo, z in zip(lat, lon, points[:, 2])]
+
+
+def constraint_lines(frame: GeoFrame, constraints: Sequence[Constraint] | None
+                     ) -> list[tuple[str, list[tuple[float, float, float]]]]:
+    """``(label, positions)`` of every outline of every constraint, at the surface:
+    ``(lon, lat, 0)`` [deg, deg, m] (:func:`geo_positions`)."""
+    out = []
+    for c in check_constraints(constraints):
+        for line in c.outline():
+            xy = np.asarray(line, dtype=float).reshape(-1, 2)
+            pts = np.column_stack([xy, np.zeros(len(xy))])
+            out.append((c.label, geo_positions(frame, pts)))
+    return out
 
 
 def map_inputs(traj: Trajectory, origin: Origin | None, fmt: str, *, dt: float | None,

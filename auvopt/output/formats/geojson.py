@@ -13,11 +13,20 @@ plane to well below a micrometre.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from datetime import datetime
 from typing import Any
 
+from auvopt.constraints import Constraint
 from auvopt.environment.geo import GeoFrame
-from auvopt.output.formats.common import Origin, Start, geo_positions, iso_time, map_inputs
+from auvopt.output.formats.common import (
+    Origin,
+    Start,
+    constraint_lines,
+    geo_positions,
+    iso_time,
+    map_inputs,
+)
 from auvopt.trajectory import Trajectory
 
 __all__ = ["geojson_document", "to_geojson"]
@@ -44,8 +53,8 @@ def _marks(traj: Trajectory, frame: GeoFrame, epoch: datetime | None) -> list[di
 
 
 def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
-                     tolerance: float | None = None, start: Start | None = None
-                     ) -> dict[str, Any]:
+                     tolerance: float | None = None, start: Start | None = None,
+                     constraints: Sequence[Constraint] | None = None) -> dict[str, Any]:
     """The GeoJSON FeatureCollection as a dict (see :func:`to_geojson`)."""
     frame, epoch, samples, info = map_inputs(traj, origin, "GeoJSON", dt=dt,
                                              tolerance=tolerance, start=start)
@@ -55,14 +64,18 @@ def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | Non
     features = [{"type": "Feature", "properties": line,
                  "geometry": {"type": "LineString",
                               "coordinates": _positions(frame, samples.points)}},
-                *_marks(samples.trajectory, frame, epoch)]
+                *_marks(samples.trajectory, frame, epoch),
+                *({"type": "Feature", "properties": {"name": label, "kind": "constraint"},
+                   "geometry": {"type": "LineString", "coordinates": [list(p) for p in line]}}
+                  for label, line in constraint_lines(frame, constraints))]
     # "properties" and "origin" at the top are foreign members (RFC 7946 §6.1)
     return {"type": "FeatureCollection", "properties": info,
             "origin": {"lat": frame.lat0, "lon": frame.lon0}, "features": features}
 
 
 def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
-               tolerance: float | None = None, start: Start | None = None) -> str:
+               tolerance: float | None = None, start: Start | None = None,
+               constraints: Sequence[Constraint] | None = None) -> str:
     """The trajectory as a GeoJSON FeatureCollection (RFC 7946).
 
     Parameters
@@ -78,6 +91,9 @@ def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = No
     start : str, datetime or numpy.datetime64, optional
         The epoch of mission time 0 (ISO 8601, UTC when no zone is given): the features
         then also carry UTC times (``datetime``, ``start``).
+    constraints : sequence of Constraint, optional
+        Drawn as ``LineString`` features (``name`` the constraint's label, ``kind``
+        ``"constraint"``) of their outlines at the surface.
 
     Returns
     -------
@@ -94,5 +110,6 @@ def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = No
         Without an origin (a map format needs the origin of the local frame), or with a
         bad ``dt``, ``tolerance`` or ``start``.
     """
-    doc = geojson_document(traj, origin, dt=dt, tolerance=tolerance, start=start)
+    doc = geojson_document(traj, origin, dt=dt, tolerance=tolerance, start=start,
+                           constraints=constraints)
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"

@@ -18,11 +18,20 @@ With a start epoch the waypoints carry a ``<TimeStamp>`` and the track a ``<Time
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from datetime import datetime
 from typing import Any
 
+from auvopt.constraints import Constraint
 from auvopt.environment.geo import GeoFrame
-from auvopt.output.formats.common import Origin, Start, geo_positions, iso_time, map_inputs
+from auvopt.output.formats.common import (
+    Origin,
+    Start,
+    constraint_lines,
+    geo_positions,
+    iso_time,
+    map_inputs,
+)
 from auvopt.trajectory import Trajectory
 
 __all__ = ["KML_NAMESPACE", "to_kml"]
@@ -79,7 +88,8 @@ def _marks(folder: ET.Element, traj: Trajectory, frame: GeoFrame,
 
 
 def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
-           tolerance: float | None = None, start: Start | None = None) -> str:
+           tolerance: float | None = None, start: Start | None = None,
+           constraints: Sequence[Constraint] | None = None) -> str:
     """The trajectory as a KML 2.2 document.
 
     Parameters
@@ -94,6 +104,9 @@ def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
         (:func:`auvopt.output.thinning.thin`); the waypoint Placemarks are the kept ones.
     start : str, datetime or numpy.datetime64, optional
         The epoch of mission time 0: adds ``<TimeStamp>`` / ``<TimeSpan>`` elements.
+    constraints : sequence of Constraint, optional
+        Their outlines, as ``LineString`` Placemarks (named after the constraint, at the
+        surface) in a ``constraints`` Folder.
 
     Returns
     -------
@@ -125,5 +138,14 @@ def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
     folder = _sub(doc, "Folder")
     _sub(folder, "name", "waypoints")
     _marks(folder, samples.trajectory, frame, epoch)
+    lines = constraint_lines(frame, constraints)
+    if lines:
+        drawn = _sub(doc, "Folder")
+        _sub(drawn, "name", "constraints")
+        for label, coords in lines:
+            mark = _sub(drawn, "Placemark")
+            _sub(mark, "name", label)
+            _geometry(mark, "LineString",
+                      " ".join(f"{lon!r},{lat!r},0" for lon, lat, _ in coords))
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
