@@ -8,6 +8,7 @@ set pitch) show their rate-limited change while the position holds still.
 
 from __future__ import annotations
 
+import numbers
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -71,9 +72,54 @@ class SolverStats:
     objective: float
 
 
-@dataclass(frozen=True)
+def _same_array(a: ArrayLike, b: ArrayLike) -> bool:
+    """Equal shapes and values (NaN equal to NaN where both are NaN)."""
+    x, y = np.asarray(a), np.asarray(b)
+    if x.shape != y.shape:
+        return False
+    if x.dtype.kind in "fc" or y.dtype.kind in "fc":
+        return bool(np.array_equal(x, y, equal_nan=True))
+    return bool(np.array_equal(x, y))
+
+
+def _close_array(a: ArrayLike, b: ArrayLike, rtol: float, atol: float) -> bool:
+    """Equal shapes and ``|a - b| <= atol + rtol |b|`` everywhere (NaN close to NaN,
+    an infinity only to the same infinity)."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return x.shape == y.shape and bool(np.allclose(x, y, rtol=rtol, atol=atol, equal_nan=True))
+
+
+def _check_tolerance(name: str, value: object) -> float:
+    """A tolerance: a real number, finite and >= 0."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise InvalidInput(f"{name} must be a finite number >= 0, got {value!r}")
+    out = float(value)
+    if not (np.isfinite(out) and out >= 0.0):
+        raise InvalidInput(f"{name} must be a finite number >= 0, got {value!r}")
+    return out
+
+
+def _solvers_match(a: SolverStats | None, b: SolverStats | None, rtol: float | None,
+                   atol: float = 0.0) -> bool:
+    """Both None, or the same strings, flag and count and the numbers equal (``rtol``
+    None, NaN equal to NaN) or close."""
+    if a is None or b is None:
+        return a is b
+    if (a.solver, a.return_status, a.success, a.iterations) != (
+            b.solver, b.return_status, b.success, b.iterations):
+        return False
+    numbers = ([a.solve_seconds, a.objective], [b.solve_seconds, b.objective])
+    if rtol is None:
+        return _same_array(*numbers)
+    return _close_array(*numbers, rtol, atol)
+
+
+@dataclass(frozen=True, eq=False)
 class GridData:
     """The NLP's discrete solution: states at nodes, controls on intervals.
+
+    Two are equal (``==``) when their names are and their arrays have the same shapes and
+    values (numpy, NaN equal to NaN); not hashable, as its arrays are not.
 
     Attributes
     ----------
@@ -94,6 +140,24 @@ class GridData:
     state_names: tuple[str, ...]
     control_names: tuple[str, ...]
     phase_of_interval: NDArray[np.int64]
+
+    __hash__ = None  # type: ignore[assignment]  # arrays: equal by value, not hashable
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, GridData):
+            return NotImplemented
+        return (tuple(self.state_names) == tuple(other.state_names)
+                and tuple(self.control_names) == tuple(other.control_names)
+                and all(_same_array(getattr(self, n), getattr(other, n))
+                        for n in ("times", "states", "controls", "phase_of_interval")))
+
+    def _allclose(self, other: GridData, rtol: float, atol: float) -> bool:
+        """The names and ``phase_of_interval`` equal, times, states and controls close."""
+        return (tuple(self.state_names) == tuple(other.state_names)
+                and tuple(self.control_names) == tuple(other.control_names)
+                and _same_array(self.phase_of_interval, other.phase_of_interval)
+                and all(_close_array(getattr(self, n), getattr(other, n), rtol, atol)
+                        for n in ("times", "states", "controls")))
 
 
 class TableRow(NamedTuple):
@@ -119,9 +183,14 @@ def _piecewise_linear(knots_t: FloatArray, values: FloatArray, t: FloatArray) ->
     return out
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Trajectory:
     """A planned, verified trajectory.
+
+    ``a == b`` compares every field by value (arrays with numpy, NaN equal to NaN; the
+    ``grid`` and ``solver`` too), so a trajectory equals itself read back from
+    :meth:`to_json` or :meth:`to_csv`; :meth:`allclose` compares the numbers within a
+    tolerance. Not hashable (its lists and arrays are not).
 
     Attributes
     ----------
@@ -178,6 +247,78 @@ class Trajectory:
             raise InvalidInput("a trajectory needs >= 2 waypoints in time order")
         object.__setattr__(self, "_times", times)
         object.__setattr__(self, "_points", points)
+
+    __hash__ = None  # type: ignore[assignment]  # lists and arrays: equal by value
+
+    def __eq__(self, other: object) -> bool:
+        """Every field equal: waypoints, actions, energy, status, vehicle, planner,
+        attitude knots, message, grid, solver and lumped pitch resets (arrays and floats
+        by value with numpy, NaN equal to NaN); NotImplemented for another type."""
+        if not isinstance(other, Trajectory):
+            return NotImplemented
+        return (self._labels() == other._labels()
+                and list(self.waypoints) == list(other.waypoints)
+                and _same_array(self.energy, other.energy)
+                and _same_array(self.attitude_knots, other.attitude_knots)
+                and self.grid == other.grid
+                and _solvers_match(self.solver, other.solver, None)
+                and _same_array(np.asarray(self.lumped_pitch_resets, dtype=float),
+                                np.asarray(other.lumped_pitch_resets, dtype=float)))
+
+    def _labels(self) -> tuple[object, ...]:
+        """The fields that are not numbers: compared exactly by both comparisons."""
+        return (list(self.actions), str(self.status), self.vehicle, self.planner,
+                self.message)
+
+    def allclose(self, other: Trajectory, *, rtol: float = 1e-9, atol: float = 1e-12
+                 ) -> bool:
+        """Whether ``other`` is this trajectory to within a tolerance.
+
+        Every number must satisfy ``|a - b| <= atol + rtol * |b|`` (``b`` from ``other``;
+        NaN matches NaN, an infinity only the same infinity): the waypoints' times
+        [s] and positions [m], the attitude knots [s, rad], the energy [J], the lumped
+        pitch resets [s], the grid's times, states and controls and the solver's time and
+        objective. Everything else must be identical: the actions, status, vehicle,
+        planner, message, the shapes of the arrays, the grid's names and phases, the
+        solver's name, status, success flag and iteration count; ``grid`` and ``solver``
+        both present or both None.
+
+        Parameters
+        ----------
+        other : Trajectory
+            The trajectory to compare with, such as one read back from a file.
+        rtol : float
+            Relative tolerance, finite and ``>= 0``.
+        atol : float
+            Absolute tolerance in each number's unit, finite and ``>= 0``.
+
+        Returns
+        -------
+        bool
+            True when every number is within the tolerance and the rest is identical.
+
+        Raises
+        ------
+        InvalidInput
+            If ``other`` is not a Trajectory, or a tolerance is negative or not finite.
+        """
+        if not isinstance(other, Trajectory):
+            raise InvalidInput(f"allclose compares two trajectories, got "
+                               f"{type(other).__name__}")
+        rtol, atol = _check_tolerance("rtol", rtol), _check_tolerance("atol", atol)
+        if (self.grid is None) != (other.grid is None):
+            return False
+        mine = np.column_stack([self._times, self._points])
+        theirs = np.column_stack([other._times, other._points])
+        return (self._labels() == other._labels()
+                and _close_array(mine, theirs, rtol, atol)
+                and _close_array(self.energy, other.energy, rtol, atol)
+                and _close_array(self.attitude_knots, other.attitude_knots, rtol, atol)
+                and _close_array(self.lumped_pitch_resets, other.lumped_pitch_resets,
+                                 rtol, atol)
+                and (self.grid is None or other.grid is None
+                     or self.grid._allclose(other.grid, rtol, atol))
+                and _solvers_match(self.solver, other.solver, rtol, atol))
 
     @property
     def success(self) -> bool:

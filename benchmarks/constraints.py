@@ -10,8 +10,8 @@ the glider), ``plan`` runs in turn
 3. with an ``OperatingArea`` that holds the whole mission with 1 km to spare, which never
    binds: the relaxation is solved and kept (same iterations), plus one ``verify`` with
    the constraint;
-4. with an ``AcousticRange`` to a buoy at the start that binds: half the straight
-   distance from it.
+4. with an ``AcousticRange`` that binds: within 0.15 d of a buoy 0.3 d to the side of
+   the leg's middle (``d`` the leg's length) during the middle tenth of its time.
 
 Prints per case the outcome counts, the median IPOPT iterations, the median wall time and
 the median ratio of each case's wall time to case 1's on the same mission (interleaved
@@ -51,7 +51,8 @@ CASES = ("none", "empty list", "area, not binding", "range, binding")
 
 
 def _missions(n: int, seed: int) -> list[tuple[str, list[Waypoint]]]:
-    """``n`` seeded one-leg missions, each vehicle in turn, 30-150 m long."""
+    """Up to ``n`` seeded one-leg missions, each vehicle in turn, 30-150 m long (a glider
+    leg the rules give no earliest arrival for is skipped)."""
     rng = np.random.default_rng(seed)
     out = []
     for k in range(n):
@@ -85,9 +86,17 @@ def _constraints(case: str, mission: list[Waypoint]) -> list[auvopt.Constraint] 
         hi = np.maximum(a.position, b.position)[:2] + 1000.0
         return [OperatingArea([(lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]),
                                (lo[0], hi[1])])]
+    # a convex set that holds both ends holds the straight leg: to bind, the range is to a
+    # buoy 0.3 d to the side of the leg's middle, for the middle tenth of its time
+    d_xy = np.subtract(b.position, a.position)[:2]
     d = float(np.linalg.norm(np.subtract(b.position, a.position)))
-    node = tuple(0.5 * (np.add(a.position, b.position)))  # the leg's midpoint
-    return [AcousticRange(node, max(0.5 * d, 1.0) + 1e-3)]
+    side = np.array([-d_xy[1], d_xy[0]]) / max(float(np.linalg.norm(d_xy)), 1e-9)
+    mid = 0.5 * np.add(a.position, b.position)
+    node = (float(mid[0] + 0.3 * d * side[0]), float(mid[1] + 0.3 * d * side[1]),
+            float(mid[2]))
+    t0, t1 = float(a.t), float(b.t)  # type: ignore[arg-type]
+    window = (t0 + 0.45 * (t1 - t0), t0 + 0.55 * (t1 - t0))
+    return [AcousticRange(node, 0.15 * d, during=window)]
 
 
 def _run(name: str, mission: list[Waypoint], case: str) -> dict[str, Any]:

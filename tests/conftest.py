@@ -12,7 +12,12 @@ import pytest
 
 from auvopt.vehicle import Vehicle
 
+from . import hypothesis_profile
 from .problems import bundled
+
+# Property tests draw the same examples every run unless AUVOPT_NLP_RANDOM=1
+# (tests/hypothesis_profile.py, docs/robustness.md)
+hypothesis_profile.load()
 
 # No test compiles an NLP to C unless it asks to (tests/nlp/test_compiled.py): hundreds of
 # structures would each cost a compile of seconds

@@ -12,11 +12,17 @@ Axes are recognised with ``cf-xarray`` (``axis``, ``standard_name``, ``units``,
 - time: ``datetime64`` becomes seconds since the mission start epoch (default: the first
   time step); a numeric time axis is taken as seconds.
 
+A velocity's ``units`` are converted to m/s (:func:`speed_factor`): a length over a time
+(``m s-1``, ``m/s``, ``m.s-1``, ``meter second-1``, ``cm s-1``, ``mm s-1``, ``km h-1``,
+...) or knots (``knots``, ``knot``, ``kt``, ``kn``: 1852/3600 m/s exactly); no ``units``
+attribute: m/s; any other unit (``degC``, ``m``, ``1``) is refused.
+
 Anything else is refused with the variable, its units and the option that resolves it.
 """
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -26,12 +32,29 @@ import numpy as np
 from auvopt.environment._checks import FloatArray
 from auvopt.errors import InvalidInput, import_optional
 
-__all__ = ["ROLES", "Axis", "find_variable", "read_axes", "time_axis", "with_cf"]
+__all__ = ["KNOT", "ROLES", "Axis", "find_variable", "read_axes", "speed_factor", "time_axis",
+           "velocity_factor", "with_cf"]
 
 #: axis roles in auvopt's order, with the cf-xarray names that mark them
 ROLES: dict[str, tuple[str, str]] = {"x": ("X", "longitude"), "y": ("Y", "latitude"),
                                      "z": ("Z", "vertical"), "t": ("T", "time")}
 METRES = {"m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0, "km": 1e3}
+#: one knot [m/s]: one nautical mile (1852 m, exactly) per hour
+KNOT = 1852.0 / 3600.0
+#: lengths of a speed's numerator [m]: symbols (case-sensitive) and names (any case,
+#: singular or plural)
+_LENGTH_SYMBOLS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "km": 1e3}
+_LENGTH_NAMES = {"meter": 1.0, "metre": 1.0, "centimeter": 1e-2, "centimetre": 1e-2,
+                 "millimeter": 1e-3, "millimetre": 1e-3, "kilometer": 1e3, "kilometre": 1e3}
+#: times of a speed's denominator [s]
+_TIME_SYMBOLS = {"s": 1.0, "min": 60.0, "h": 3600.0}
+_TIME_NAMES = {"sec": 1.0, "second": 1.0, "minute": 60.0, "hr": 3600.0, "hour": 3600.0}
+_KNOT_SYMBOLS = ("kt", "kts", "kn")
+_KNOT_NAMES = ("knot", "knots")
+#: LENGTH/TIME, LENGTH per TIME; LENGTH TIME-1 (separated by a space, '.' or '*'; the
+#: exponent written -1, ^-1 or **-1)
+_QUOTIENT = re.compile(r"([A-Za-z]+)\s*(?:/|\s+per\s+)\s*([A-Za-z]+)")
+_PRODUCT = re.compile(r"([A-Za-z]+)\s*(?:\s|\.|\*)\s*([A-Za-z]+)\s*(?:\^|\*\*)?\s*-1")
 DEGREES = ("degrees_east", "degree_east", "degrees_e", "degreese", "degrees_north",
            "degree_north", "degrees_n", "degreesn", "degrees", "degree")
 
@@ -179,3 +202,59 @@ def find_variable(ds: Any, given: str | None, standard_names: Sequence[str],
         if hits:
             return hits[0]
     return next((n for n in names if n in ds.data_vars), None)
+
+
+def _unit(token: str, symbols: dict[str, float], names: dict[str, float]) -> float | None:
+    """The size of a unit ``token`` in SI: a symbol as written, a name in any case and
+    singular or plural; None when it is neither."""
+    if token in symbols:
+        return symbols[token]
+    name = token.lower()
+    return names.get(name, names.get(name[:-1]) if name.endswith("s") else None)
+
+
+def speed_factor(units: str) -> float | None:
+    """Metres per second in one unit of the speed ``units``; None when it is not a speed.
+
+    Parameters
+    ----------
+    units : str
+        A ``units`` attribute: a length (``m``, ``cm``, ``mm``, ``km`` or the names
+        ``meter``/``metre``, ``centimeter``, ...) over a time (``s``, ``min``, ``h`` or
+        ``second``, ``minute``, ``hour``), written ``m s-1``, ``m.s-1``, ``m s^-1``,
+        ``m/s`` or ``meters per second``; or knots (``knot``, ``knots``, ``kt``, ``kts``,
+        ``kn``). Symbols are case-sensitive (UDUNITS: ``Mm`` is not ``mm``), names are not.
+
+    Returns
+    -------
+    float or None
+        The factor to m/s (``cm s-1``: 0.01; a knot: 1852/3600 exactly), or None.
+    """
+    text = " ".join(units.split())
+    if text in _KNOT_SYMBOLS or text.lower() in _KNOT_NAMES:
+        return KNOT
+    match = _QUOTIENT.fullmatch(text) or _PRODUCT.fullmatch(text)
+    if match is None:
+        return None
+    length = _unit(match.group(1), _LENGTH_SYMBOLS, _LENGTH_NAMES)
+    time = _unit(match.group(2), _TIME_SYMBOLS, _TIME_NAMES)
+    return None if length is None or time is None else length / time
+
+
+def velocity_factor(var: Any, where: str) -> float:
+    """The factor that turns velocity variable ``var`` into m/s: from its ``units``
+    (:func:`speed_factor`), 1 when it has none.
+
+    Raises
+    ------
+    InvalidInput
+        Units that are not a speed, naming the variable and its units.
+    """
+    units = _units(var)
+    if not units:
+        return 1.0
+    factor = speed_factor(units)
+    if factor is None:
+        raise InvalidInput(f"{where}: variable {var.name!r} has units {units!r}, not a speed "
+                           "(m s-1, cm s-1, knots, ...)")
+    return factor

@@ -44,7 +44,8 @@ from auvopt.environment import (
     load_current_and_land,
     load_seabed,
 )
-from auvopt.errors import InvalidInput, one_line
+from auvopt.environment.netcdf import netcdf_problem
+from auvopt.errors import InvalidInput
 
 __all__ = [
     "ZONE_KEYS",
@@ -359,17 +360,15 @@ def _nc_names(text: str | None, allowed: Sequence[str], where: str) -> dict[str,
     return out
 
 
-def _nc_variables(path: str, where: str) -> set[str]:
-    """Names of every variable and dimension of a NetCDF file (xarray needed)."""
+def _check_netcdf(path: str, where: str) -> None:
+    """Refuse a file xarray cannot read as NetCDF (xarray needed), in one line."""
     try:
-        import xarray
+        import xarray  # noqa: F401
     except ImportError:
         raise InvalidInput(f"{where}: {_NETCDF_EXTRA}") from None
-    try:
-        with xarray.open_dataset(path) as ds:
-            return {str(n) for n in (*ds.variables, *ds.dims)}
-    except (OSError, ValueError) as exc:
-        raise InvalidInput(f"{where}: not a readable NetCDF file ({one_line(exc)})") from None
+    problem = netcdf_problem(path)
+    if problem is not None:
+        raise InvalidInput(f"{where}: not a readable NetCDF file ({problem})")
 
 
 def _renaming_hint(load: Callable[..., _T], names: Sequence[str]) -> Callable[..., _T]:
@@ -418,7 +417,7 @@ def read_nc_current(path: str, names: str | None, where: str,
     """
     renames = _nc_names(names, _NC_CURRENT_NAMES, where)
     path = existing_file(path, where)
-    _nc_variables(path, where)
+    _check_netcdf(path, where)
     return made(where, _renaming_hint(load_current_and_land, _NC_CURRENT_NAMES), path,
                 origin=origin, start=start, **renames)
 
@@ -450,7 +449,7 @@ def read_nc_seabed(path: str, names: str | None, where: str,
     """
     renames = _nc_names(names, _NC_SEABED_NAMES, where)
     path = existing_file(path, where)
-    _nc_variables(path, where)
+    _check_netcdf(path, where)
     return made(where, _renaming_hint(load_seabed, _NC_SEABED_NAMES), path, origin=origin,
                 **renames)
 

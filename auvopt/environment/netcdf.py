@@ -5,8 +5,11 @@ Needs ``xarray``, ``netCDF4``, ``cf-xarray`` and ``scipy`` (``pip install
 and axes are recognised by their CF attributes (:mod:`auvopt.environment.cf`), so
 CMEMS (``uo``, ``vo``), HYCOM (``water_u``, ``water_v``, packed with a ``_FillValue``) and
 GEBCO/ETOPO (``elevation``) files load with no renaming; every name can still be given.
-Axes are sorted increasing (the data reordered with them). ROMS output (2-D
-``lon_rho``/``lat_rho``, s-levels) is read by :mod:`auvopt.environment.roms`.
+Velocities are converted to m/s from their ``units`` (``cm s-1``, ``knots``, ...:
+:func:`auvopt.environment.cf.speed_factor`); a unit that is not a speed is refused, as is
+a file that is not NetCDF. Axes are sorted increasing (the data reordered with them).
+ROMS output (2-D ``lon_rho``/``lat_rho``, s-levels) is read by
+:mod:`auvopt.environment.roms`.
 ``docs/ocean_data.md``.
 """
 
@@ -29,10 +32,10 @@ from auvopt.environment.regrid import (
     to_plane,
 )
 from auvopt.environment.seabed import GriddedSeabed
-from auvopt.errors import InvalidInput
+from auvopt.errors import InvalidInput, one_line
 
-__all__ = ["LAND_HEIGHT", "SURFACE_ONLY_DEPTH", "load_current", "load_current_and_land",
-           "load_seabed"]
+__all__ = ["LAND_HEIGHT", "SURFACE_ONLY_DEPTH", "is_netcdf", "load_current",
+           "load_current_and_land", "load_seabed", "netcdf_problem", "open_netcdf"]
 
 PathLike = str | os.PathLike[str]
 
@@ -40,6 +43,12 @@ PathLike = str | os.PathLike[str]
 LAND_HEIGHT = 10.0
 #: a surface-only product (one depth level) holds down to this depth [m]
 SURFACE_ONLY_DEPTH = 11000.0
+#: the first bytes of a classic NetCDF file (CDF-1, CDF-2 64-bit offset, CDF-5 64-bit data)
+NETCDF3_SIGNATURES = (b"CDF\x01", b"CDF\x02", b"CDF\x05")
+#: the HDF5 signature, which a NetCDF-4 file has at byte 0 or after a user block
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+#: why a file without either signature is refused
+NOT_NETCDF = "neither a NetCDF-3 nor a NetCDF-4/HDF5 file"
 
 U_NAMES = (("eastward_sea_water_velocity", "sea_water_x_velocity",
             "surface_eastward_sea_water_velocity", "baroclinic_eastward_sea_water_velocity"),
@@ -65,12 +74,76 @@ def _xarray() -> Any:
     return xarray
 
 
+def _signature_at(path: PathLike) -> int | None:
+    """Where the file at ``path`` starts like NetCDF: 0 for the classic signature (``CDF``
+    and version 1, 2 or 5), else the byte of the HDF5 signature of NetCDF-4 (0, or 512,
+    1024, 2048, ... after a user block); None when it has neither."""
+    with open(path, "rb") as f:
+        if f.read(4) in NETCDF3_SIGNATURES:
+            return 0
+        size, offset = os.fstat(f.fileno()).st_size, 0
+        while offset + len(HDF5_SIGNATURE) <= size:
+            f.seek(offset)
+            if f.read(len(HDF5_SIGNATURE)) == HDF5_SIGNATURE:
+                return offset
+            offset = 512 if offset == 0 else 2 * offset
+    return None
+
+
+def is_netcdf(path: PathLike) -> bool:
+    """Whether the file at ``path`` starts like NetCDF: the classic signature (``CDF``
+    and version 1, 2 or 5) or, for NetCDF-4, the HDF5 signature at byte 0, 512, 1024,
+    2048, ... (after a user block)."""
+    return _signature_at(path) is not None
+
+
+def _engine(at: int) -> str | None:
+    """The xarray engine of a file whose signature is at byte ``at``: xarray's guess looks
+    at byte 0 only, so after an HDF5 user block netCDF4 is named."""
+    return "netcdf4" if at > 0 else None
+
+
+def netcdf_problem(path: PathLike) -> str | None:
+    """Why the existing file at ``path`` cannot be read as NetCDF, in one line
+    (:data:`NOT_NETCDF`, or the reader's reason); None when xarray opens it (xarray
+    needed)."""
+    xarray = _xarray()
+    at = _signature_at(path)
+    if at is None:
+        return NOT_NETCDF
+    try:
+        with xarray.open_dataset(path, engine=_engine(at)):
+            return None
+    except (OSError, ValueError, RuntimeError) as exc:
+        return one_line(exc)
+
+
+def open_netcdf(path: PathLike) -> Any:
+    """The dataset at ``path`` loaded into memory (the file is closed).
+
+    Raises
+    ------
+    InvalidInput
+        xarray missing (naming the extra), no such file, a file that is not NetCDF
+        (:func:`is_netcdf`), or one xarray cannot read, in one line naming the file.
+    """
+    where = os.fspath(path)
+    if not os.path.isfile(path):
+        raise InvalidInput(f"NetCDF file not found: {where!r}")
+    xarray = _xarray()
+    at = _signature_at(path)
+    if at is None:
+        raise InvalidInput(f"{where!r} cannot be read as NetCDF: {NOT_NETCDF}")
+    try:
+        with xarray.open_dataset(path, engine=_engine(at)) as ds:
+            return ds.load()
+    except (OSError, ValueError, RuntimeError) as exc:
+        raise InvalidInput(f"{where!r} cannot be read as NetCDF: {one_line(exc)}") from None
+
+
 def _open(path: PathLike) -> Any:
     """The dataset at ``path`` loaded into memory, CF axes guessed (the file is closed)."""
-    if not os.path.isfile(path):
-        raise InvalidInput(f"NetCDF file not found: {os.fspath(path)!r}")
-    with _xarray().open_dataset(path) as ds:
-        return cf.with_cf(ds.load())
+    return cf.with_cf(open_netcdf(path))
 
 
 def _epoch(start: object) -> np.datetime64 | None:
@@ -205,6 +278,17 @@ def _component_names(ds: Any, names: Mapping[str, str | None], where: str
     return [u, v] + ([] if w is None else [w]), up
 
 
+def _in_metres_per_second(ds: Any, comps: list[str], where: str) -> None:
+    """Convert the velocity variables ``comps`` of ``ds`` to m/s in place, from their
+    ``units`` (:func:`auvopt.environment.cf.velocity_factor`: none is m/s; a unit that is
+    not a speed is refused)."""
+    for c in comps:
+        factor = cf.velocity_factor(ds[c], where)
+        if factor != 1.0:
+            ds[c] = (ds[c].astype(np.float64) * factor).assign_attrs(
+                {**ds[c].attrs, "units": "m s-1"})
+
+
 def _read_current(path: PathLike, names: Mapping[str, str | None],
                   origin: GeoFrame | tuple[float, float] | None, start: object
                   ) -> tuple[GriddedCurrent, GriddedSeabed | None, bool]:
@@ -215,6 +299,7 @@ def _read_current(path: PathLike, names: Mapping[str, str | None],
     where = os.fspath(path)
     ds = _open(path)
     comps, w_up = _component_names(ds, names, where)
+    _in_metres_per_second(ds, comps, where)
     given = {r: str(n) for r, n in names.items() if r in "xyzt" and n is not None}
     if roms.is_roms(ds):
         return (*roms.read_current(ds, comps[0], comps[1], given, origin, _epoch(start),
@@ -275,11 +360,13 @@ def load_current(path: PathLike, u: str | None = None, v: str | None = None,
     path : str or os.PathLike
         NetCDF file.
     u, v : str or None
-        Eastward and northward velocity [m/s]; None: found by ``standard_name``
+        Eastward and northward velocity; None: found by ``standard_name``
         (``eastward_sea_water_velocity``, ...) or the usual names (``uo``, ``water_u``).
+        Converted to m/s from their ``units`` (``m s-1``, ``cm s-1``, ``knots``, ``km h-1``,
+        ...: :func:`auvopt.environment.cf.speed_factor`); none: m/s.
     w : str or None
-        Vertical velocity [m/s] positive down (an ``upward_sea_water_velocity`` is
-        negated); None: found the same way, else ``w = 0``.
+        Vertical velocity positive down (an ``upward_sea_water_velocity`` is negated),
+        units as ``u``; None: found the same way, else ``w = 0``.
     x, y, z, t : str or None
         Axis names; None: recognised from CF attributes. ``x, y`` in metres or in degrees
         (longitude, latitude: projected with ``origin``); ``z`` depth (``positive="up"``
@@ -294,8 +381,9 @@ def load_current(path: PathLike, u: str | None = None, v: str | None = None,
     Raises
     ------
     InvalidInput
-        A missing file, variable or axis, ambiguous units, or missing cells (land or
-        below the seabed: :func:`load_current_and_land` keeps them as an obstacle).
+        A missing file or one that is not NetCDF, a missing variable or axis, ambiguous
+        units, a velocity whose units are not a speed, or missing cells (land or below the
+        seabed: :func:`load_current_and_land` keeps them as an obstacle).
     """
     names = {"u": u, "v": v, "w": w, "x": x, "y": y, "z": z, "t": t}
     current, land, from_roms = _read_current(path, names, origin, start)

@@ -140,70 +140,183 @@ def to_document(traj: Trajectory, *, mission: Sequence[Waypoint] | None = None,
     return doc
 
 
-def _key(doc: Mapping[str, Any], key: str) -> Any:
+_NOT_A_TRAJECTORY = "not an auvopt trajectory"
+_NON_FINITE = {"inf": math.inf, "-inf": -math.inf, "nan": math.nan}
+"""The strings :func:`number` writes for the floats that are not finite."""
+
+
+def _key(doc: Mapping[str, Any], key: str, where: str = "") -> Any:
+    """``doc[key]``; ``where`` is the dotted path of ``doc`` in the document."""
     try:
         return doc[key]
     except KeyError:
-        raise InvalidInput(f"not an auvopt trajectory: no key {key!r}") from None
+        raise InvalidInput(f"{_NOT_A_TRAJECTORY}: no key {where + key!r}") from None
 
 
-def _matrix(rows: Any, columns: int, what: str) -> np.ndarray:
-    """Rows of numbers (strings for non-finite ones) as a float array (len(rows), columns)."""
-    try:
-        values = [[float(v) for v in row] for row in rows]
-        return np.array(values, dtype=float).reshape(len(values), columns)
-    except (TypeError, ValueError):
-        raise InvalidInput(f"{what}: expected rows of {columns} numbers") from None
+def _short(value: object) -> str:
+    """``repr(value)``, cut to 60 characters."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _bad(name: str, expected: str, value: object) -> InvalidInput:
+    """The error of key ``name`` (dotted) whose ``value`` is not ``expected``."""
+    return InvalidInput(f"{_NOT_A_TRAJECTORY}: key {name!r} must be {expected}, "
+                        f"got {_short(value)}")
+
+
+def _as_number(value: object) -> float | None:
+    """A JSON number (not a boolean) or one of ``"inf"``, ``"-inf"``, ``"nan"`` as a
+    float; None for anything else."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, (int, float)):
+        return float(value)
+    if isinstance(value, str):
+        return _NON_FINITE.get(value)
+    return None
+
+
+def _float(doc: Mapping[str, Any], key: str, where: str = "") -> float:
+    value = _as_number(_key(doc, key, where))
+    if value is None:
+        raise _bad(where + key, "a number (or 'inf', '-inf', 'nan')", doc[key])
+    return value
+
+
+def _string(doc: Mapping[str, Any], key: str, where: str = "") -> str:
+    value = _key(doc, key, where)
+    if not isinstance(value, str):
+        raise _bad(where + key, "a string", value)
+    return value
+
+
+def _integer(doc: Mapping[str, Any], key: str, where: str = "") -> int:
+    value = _key(doc, key, where)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise _bad(where + key, "an integer", value)
+    return value
+
+
+def _boolean(doc: Mapping[str, Any], key: str, where: str = "") -> bool:
+    value = _key(doc, key, where)
+    if not isinstance(value, bool):
+        raise _bad(where + key, "true or false", value)
+    return value
+
+
+def _list(doc: Mapping[str, Any], key: str, where: str = "") -> list[Any]:
+    value = _key(doc, key, where)
+    if not isinstance(value, list):
+        raise _bad(where + key, "a list", value)
+    return value
+
+
+def _strings(doc: Mapping[str, Any], key: str, where: str = "") -> list[str]:
+    values = _list(doc, key, where)
+    for i, v in enumerate(values):
+        if not isinstance(v, str):
+            raise _bad(f"{where}{key}[{i}]", "a string", v)
+    return values
+
+
+def _numbers_of(doc: Mapping[str, Any], key: str, where: str = "") -> list[float]:
+    """A list of numbers (:func:`_as_number`) as floats."""
+    out = []
+    for i, v in enumerate(_list(doc, key, where)):
+        value = _as_number(v)
+        if value is None:
+            raise _bad(f"{where}{key}[{i}]", "a number (or 'inf', '-inf', 'nan')", v)
+        out.append(value)
+    return out
+
+
+def _matrix(doc: Mapping[str, Any], key: str, columns: int, where: str = "") -> np.ndarray:
+    """A list of rows of ``columns`` numbers (:func:`_as_number`) as a float array
+    ``(rows, columns)``."""
+    name = where + key
+    rows = _key(doc, key, where)
+    if not isinstance(rows, list):
+        raise InvalidInput(f"{name}: expected rows of {columns} numbers, got {_short(rows)}")
+    out = np.empty((len(rows), columns), dtype=float)
+    for i, row in enumerate(rows):
+        values = [_as_number(v) for v in row] if isinstance(row, list) else []
+        if len(values) != columns or any(v is None for v in values):
+            raise InvalidInput(f"{name}: expected rows of {columns} numbers, row {i} is "
+                               f"{_short(row)}")
+        out[i] = values
+    return out
+
+
+def _mapping(doc: Mapping[str, Any], key: str) -> Mapping[str, Any] | None:
+    """``doc[key]``: an object or null."""
+    value = _key(doc, key)
+    if value is not None and not isinstance(value, Mapping):
+        raise _bad(key, "an object or null", value)
+    return value
 
 
 def _read_grid(grid: Mapping[str, Any] | None) -> GridData | None:
     if grid is None:
         return None
-    states, controls = tuple(_key(grid, "state_names")), tuple(_key(grid, "control_names"))
+    at = "grid."
+    states, controls = _strings(grid, "state_names", at), _strings(grid, "control_names", at)
+    phases = _list(grid, "phase_of_interval", at)
+    for i, v in enumerate(phases):
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise _bad(f"{at}phase_of_interval[{i}]", "an integer", v)
     return GridData(
-        times=_matrix([[t] for t in _key(grid, "times")], 1, "grid.times")[:, 0],
-        states=_matrix(_key(grid, "states"), len(states), "grid.states"),
-        controls=_matrix(_key(grid, "controls"), len(controls), "grid.controls"),
-        state_names=states, control_names=controls,
-        phase_of_interval=np.array(_key(grid, "phase_of_interval"), dtype=np.int64))
+        times=np.array(_numbers_of(grid, "times", at), dtype=float),
+        states=_matrix(grid, "states", len(states), at),
+        controls=_matrix(grid, "controls", len(controls), at),
+        state_names=tuple(states), control_names=tuple(controls),
+        phase_of_interval=np.array(phases, dtype=np.int64))
 
 
 def _read_solver(stats: Mapping[str, Any] | None) -> SolverStats | None:
     if stats is None:
         return None
+    at = "solver."
     return SolverStats(
-        solver=str(_key(stats, "solver")), return_status=str(_key(stats, "return_status")),
-        success=bool(_key(stats, "success")), iterations=int(_key(stats, "iterations")),
-        solve_seconds=float(_key(stats, "solve_seconds")),
-        objective=float(_key(stats, "objective")))
+        solver=_string(stats, "solver", at), return_status=_string(stats, "return_status", at),
+        success=_boolean(stats, "success", at), iterations=_integer(stats, "iterations", at),
+        solve_seconds=_float(stats, "solve_seconds", at),
+        objective=_float(stats, "objective", at))
 
 
 def _read_status(value: object) -> Status:
-    try:
-        return Status(value)
-    except ValueError:
-        known = ", ".join(s.value for s in Status)
-        raise InvalidInput(f"unknown status {value!r}: expected one of {known}") from None
+    known = ", ".join(s.value for s in Status)
+    if isinstance(value, str):
+        try:
+            return Status(value)
+        except ValueError:
+            pass
+    raise InvalidInput(f"unknown status {value!r}: expected one of {known}")
 
 
 def from_document(doc: Mapping[str, Any]) -> Trajectory:
     """The trajectory of a :func:`to_document` dict (the optional keys are not read).
 
+    Every key is checked for its type: numbers are JSON numbers (``"inf"``, ``"-inf"``,
+    ``"nan"`` for the floats that are not finite; a boolean is no number), names and
+    labels strings, ``grid`` and ``solver`` objects or null.
+
     Raises
     ------
     InvalidInput
         If ``doc`` is not such a dict: another ``format``, a key missing, a value of the
-        wrong shape, an unknown status.
+        wrong type or shape (naming the key, dotted: ``solver.iterations``), an unknown
+        status.
     """
     if not isinstance(doc, Mapping) or doc.get("format") != FORMAT:
-        raise InvalidInput(f"not an auvopt trajectory: expected format {FORMAT!r}")
-    points = _matrix(_key(doc, "waypoints"), 4, "waypoints")
+        raise InvalidInput(f"{_NOT_A_TRAJECTORY}: expected format {FORMAT!r}")
+    points = _matrix(doc, "waypoints", 4)
     return Trajectory(
         waypoints=[Waypoint(float(t), float(x), float(y), float(z)) for t, x, y, z in points],
-        actions=[str(a) for a in _key(doc, "actions")],
-        energy=float(_key(doc, "energy")), status=_read_status(_key(doc, "status")),
-        vehicle=str(_key(doc, "vehicle")), planner=str(_key(doc, "planner")),
-        attitude_knots=_matrix(_key(doc, "attitude_knots"), 3, "attitude_knots"),
-        message=str(_key(doc, "message")), grid=_read_grid(_key(doc, "grid")),
-        solver=_read_solver(_key(doc, "solver")),
-        lumped_pitch_resets=tuple(float(t) for t in _key(doc, "lumped_pitch_resets")))
+        actions=_strings(doc, "actions"),
+        energy=_float(doc, "energy"), status=_read_status(_key(doc, "status")),
+        vehicle=_string(doc, "vehicle"), planner=_string(doc, "planner"),
+        attitude_knots=_matrix(doc, "attitude_knots", 3),
+        message=_string(doc, "message"), grid=_read_grid(_mapping(doc, "grid")),
+        solver=_read_solver(_mapping(doc, "solver")),
+        lumped_pitch_resets=tuple(_numbers_of(doc, "lumped_pitch_resets")))

@@ -156,7 +156,9 @@ def from_json(path_or_text: str | os.PathLike[str]) -> Trajectory:
     Raises
     ------
     InvalidInput
-        If the file is missing or is not such a document.
+        If the file is missing or is not such a document: not JSON, another ``format``,
+        a key missing or a value of the wrong type or shape, naming the key
+        (:func:`~auvopt.output.document.from_document`).
     """
     text = _read_text(path_or_text)
     try:
@@ -219,12 +221,16 @@ def to_csv(traj: Trajectory, path: PathOrFile | None = None, *,
     return write_text(_csv_text(doc, rows), path)
 
 
-def _split_csv(lines: Iterable[str]) -> tuple[dict[str, Any], list[str]]:
-    """The ``#`` lines as a document, and the table's lines."""
+def _split_csv(lines: Iterable[str]) -> tuple[dict[str, Any], list[str], int]:
+    """The ``#`` lines as a document, the table's lines and the line number of its
+    first (the header)."""
     doc: dict[str, Any] = {}
     table: list[str] = []
+    first = 1
     for lineno, line in enumerate(lines, start=1):
         if not line.startswith("#") or table:
+            if not table:
+                first = lineno
             table.append(line)
             continue
         key, sep, value = line[1:].strip().partition(": ")
@@ -232,18 +238,39 @@ def _split_csv(lines: Iterable[str]) -> tuple[dict[str, Any], list[str]]:
             doc[key] = json.loads(value) if sep else None
         except json.JSONDecodeError:
             raise InvalidInput(f"line {lineno}: not a '# key: <JSON value>' line") from None
-    return doc, table
+    return doc, table, first
 
 
-def _table_waypoints(table: list[str]) -> tuple[list[list[str]], list[str]]:
-    """``[t, x, y, z]`` cells and the actions of the table's rows."""
-    reader = csv.DictReader(table)
+def _cell_number(text: str, column: str, lineno: int) -> float:
+    """A table cell as a float (``repr`` of a float, ``inf``, ``nan``)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise InvalidInput(f"line {lineno}: {column} {text!r} is not a number") from None
+
+
+def _table_waypoints(table: list[str], first: int) -> tuple[list[list[float]], list[str]]:
+    """``[t, x, y, z]`` and the actions of the table's rows (its header on line
+    ``first``); a row with fewer or more fields than the header is refused."""
+    reader = csv.reader(table)
+    header = next(reader, [])
     names = [column_name(f) for f in ("time", "x", "y", "z", "action")]
-    missing = [n for n in names if n not in (reader.fieldnames or ())]
+    missing = [n for n in names if n not in header]
     if missing:
         raise InvalidInput(f"not an auvopt trajectory: no column {missing[0]!r}")
-    rows = list(reader)
-    return [[row[n] for n in names[:4]] for row in rows], [row[names[4]] for row in rows]
+    index = [header.index(n) for n in names]
+    points, actions = [], []
+    for row in reader:
+        if not row:
+            continue  # a blank line
+        lineno = first + reader.line_num - 1
+        if len(row) != len(header):
+            cut = " (the row is cut off)" if len(row) < len(header) else ""
+            fields = "1 field" if len(row) == 1 else f"{len(row)} fields"
+            raise InvalidInput(f"line {lineno}: {fields}, the header has {len(header)}{cut}")
+        points.append([_cell_number(row[i], n, lineno) for i, n in zip(index[:4], names)])
+        actions.append(row[index[4]])
+    return points, actions
 
 
 def from_csv(path: PathOrFile) -> Trajectory:
@@ -261,10 +288,13 @@ def from_csv(path: PathOrFile) -> Trajectory:
     Raises
     ------
     InvalidInput
-        If the file is missing or is not such a file.
+        If the file is missing or is not such a file: a ``#`` line that is not
+        ``# key: <JSON value>``, a column missing, a row with fewer or more fields than the
+        header or a cell that is not a number (naming the line), or a ``#`` value
+        malformed (naming the key, as :func:`from_json`).
     """
     text = _read_text(Path(path)) if isinstance(path, (str, os.PathLike)) else path.read()
-    doc, table = _split_csv(text.splitlines())
-    doc["waypoints"], doc["actions"] = _table_waypoints(table)
+    doc, table, first = _split_csv(text.splitlines())
+    doc["waypoints"], doc["actions"] = _table_waypoints(table, first)
     return from_document(doc)
 

@@ -106,8 +106,9 @@ def test_outside_cone_overshoot_general(vehicle, plan, assert_rows, p0, p1, T):
 def test_outside_cone_always_overshoots(vehicle, plan, ratio):
     """Outside the cone, |dz|/h > tan(max_pitch), so the horizontal run at max pitch,
     |dz|/tan(max_pitch), is always longer than h: the stop is always behind the vehicle
-    at the bottom and it turns by pi. (The 'undershoot' sub-case of the brief -- run < h,
-    continue without turning -- cannot happen for a single leg.)"""
+    at the bottom and it turns by pi (docs/models.md §2, the torpedo rule outside the cone:
+    "an overshoot is a turn of pi"). An undershoot -- run < h, continue without turning --
+    cannot happen for a single leg."""
     dz = 40.0
     h = dz / (math.tan(MP) * ratio)
     T = 1000.0

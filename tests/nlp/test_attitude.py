@@ -53,7 +53,7 @@ def test_flown_knots_of_a_glider_jump_the_pitch_at_nodes_only() -> None:
     assert k[:, 2] == pytest.approx([0.3, 0.3, 0.3, -0.3, -0.3, -0.3])
 
 
-@settings(max_examples=200, deadline=None, derandomize=True, database=None)
+@settings(max_examples=200, deadline=None)
 @given(st.lists(st.floats(-3.0, 3.0), min_size=3, max_size=12),
        st.lists(st.floats(0.5, 20.0), min_size=11, max_size=11))
 def test_flown_nodes_turn_no_faster_than_the_chain_and_stay_between(values: list[float],
@@ -136,3 +136,36 @@ def test_yaw_energy_is_that_of_the_flown_knots() -> None:
     assert report.passed
     assert traj.energy == pytest.approx(report.energy, rel=1e-9)
     assert traj.solver is not None
+
+
+@pytest.mark.parametrize("solver", ["fatrop", "sqp-osqp"])
+def test_other_back_ends_fly_their_course(solver: str) -> None:
+    remus = bundled("remus")
+    traj = auvopt.plan(remus, EAST_NORTH, solver=solver)
+    assert verify(remus, traj, EAST_NORTH).passed
+    assert max_off_course(traj, remus) <= ALIGN
+    assert dead_reckon(traj, remus).relative_miss <= 0.01
+
+
+def test_a_replan_from_a_state_off_course_turns_onto_it() -> None:
+    from auvopt import VehicleState, replan
+
+    remus = bundled("remus")
+    traj = auvopt.plan(remus, EAST_NORTH)
+    p = traj.positions([500.0])[0]
+    # the vehicle is on the north leg but pointing 0.5 rad off it: the pinned start yaw
+    state = VehicleState(*p, yaw=np.pi / 2 + 0.5, pitch=0.0, speed=0.5)
+    new = replan(traj, 500.0, state, vehicle=remus, mission=EAST_NORTH)
+    assert new.attitude([500.0])[0, 0] == pytest.approx(np.pi / 2 + 0.5, abs=1e-9)
+    assert max_off_course(new, remus) <= ALIGN
+    assert dead_reckon(new, remus).relative_miss <= 0.01
+
+
+def test_sweep_points_fly_their_course() -> None:
+    typhoon = bundled("typhoon")
+    start, stop = Waypoint(0.0, 0.0, 0.0, 0.0), Waypoint(None, 30.0, 40.0, 20.0)
+    result = auvopt.tradeoff(typhoon, start, stop, [150.0, 200.0, 300.0], engine="serial")
+    trajs = [t for t in result.trajectories if t is not None]
+    assert len(trajs) == 3
+    for traj in trajs:
+        assert max_off_course(traj, typhoon) <= ALIGN

@@ -18,6 +18,8 @@ import auvopt
 from auvopt import Waypoint
 from auvopt.nlp.planner import ENERGY_SLACK
 
+from ..hypothesis_profile import DERANDOMIZE
+
 VEHICLES = ["typhoon", "marta", "remus", "seaglider"]
 #: leg-duration multiples of the baseline's fastest flight of the leg
 SLACK = {"typhoon": (1.5, 3.0), "marta": (1.5, 3.0), "remus": (1.5, 3.0),
@@ -25,12 +27,12 @@ SLACK = {"typhoon": (1.5, 3.0), "marta": (1.5, 3.0), "remus": (1.5, 3.0),
 SPAN = 120.0  # horizontal extent of the random waypoints [m]
 
 #: ``AUVOPT_NLP_EXAMPLES=300 AUVOPT_NLP_RANDOM=1`` for a bug hunt. By default the examples
-#: are derandomized (the same 25 every run): about 1 random mission in 150 meets a known
-#: IPOPT local optimum above the baseline (see test_nlp_objectives.py, xfail), which would
-#: make a randomised run flaky.
+#: are derandomized (the same 25 every run; ``tests/hypothesis_profile.py``): about 1
+#: random mission in 150 meets a known IPOPT local optimum above the baseline (see
+#: test_nlp_objectives.py, xfail), which would make a randomised run flaky.
 EXAMPLES = int(os.environ.get("AUVOPT_NLP_EXAMPLES", "25"))
 SETTINGS = settings(max_examples=EXAMPLES, deadline=None, database=None,
-                    derandomize=not os.environ.get("AUVOPT_NLP_RANDOM"),
+                    derandomize=DERANDOMIZE,
                     suppress_health_check=[HealthCheck.filter_too_much,
                                            HealthCheck.too_slow])
 

@@ -11,6 +11,9 @@ Two profiles, chosen with the environment variable ``HYPOTHESIS_PROFILE``:
 ``nightly``
     Many more examples (``HYPOTHESIS_PROFILE=nightly pytest tests/robustness``).
 
+Both are derandomized (the same examples every run) unless ``AUVOPT_NLP_RANDOM=1``
+(``tests/hypothesis_profile.py``).
+
 The profiles are registered here under the names ``robustness-<profile>.<role>`` (role
 ``baseline`` or ``nlp``) and the selected ones again as ``robustness.<role>``; the
 property tests take their settings from :func:`hypothesis.settings.get_profile`. They
@@ -32,6 +35,8 @@ from collections import Counter
 import pytest
 from hypothesis import HealthCheck, settings
 
+from ..hypothesis_profile import DERANDOMIZE
+
 PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
 
 #: examples per property test, by profile and role
@@ -43,6 +48,7 @@ EXAMPLES: dict[str, dict[str, int]] = {
 _COMMON = settings(
     deadline=None,        # NLP solves vary in time; a deadline would only be noise
     database=None,        # no .hypothesis directory in the repository
+    derandomize=DERANDOMIZE,  # the same examples every run, unless AUVOPT_NLP_RANDOM=1
     print_blob=True,      # a failure prints the blob that reproduces it
     suppress_health_check=(HealthCheck.too_slow, HealthCheck.data_too_large,
                            HealthCheck.filter_too_much),
