@@ -43,8 +43,7 @@ from auvopt.errors import (
     VerificationError,
 )
 from auvopt.nlp.options import Objective, PlanOptions
-from auvopt.nlp.planner import Planner, PlanWarning, plan
-from auvopt.nlp.replan import replan
+from auvopt.nlp.planner import Planner, PlanWarning, plan, replan
 from auvopt.nlp.state import VehicleState
 from auvopt.output.thinning import thin
 from auvopt.studies import (

@@ -94,3 +94,62 @@ def test_the_wheel_ships_py_typed_and_the_license() -> None:
     assert "pandas" in project["optional-dependencies"]
     tests_need = " ".join(project["optional-dependencies"]["test"])
     assert "pandas" in tests_need and "xarray" in tests_need
+
+
+#: the layers of ``auvopt.nlp``, lowest first: a module imports (at run time) only modules
+#: of lower layers, so the walk from ``plan`` to the solver goes one way
+#: (``prepare -> tries -> solve -> accept``; docs/architecture.md). Imports under
+#: ``if TYPE_CHECKING:`` (annotations only) are exempt.
+NLP_LAYERS: list[set[str]] = [
+    {"options", "clock", "layout", "attitude", "compiled", "guess_env", "spline_field", "sqp"},
+    {"models"},
+    {"extras", "guess", "proofs", "crabbed", "state"},
+    {"transcription", "candidates"},
+    {"solvers", "prepared"},
+    {"instance"},
+    {"result", "tries", "relaxed"},
+    {"acceptance"},
+    {"outcome", "replan"},
+    {"planner"},
+    {"sweep"},
+]
+
+
+def _runtime_nlp_imports(path: Path) -> list[tuple[int, str]]:
+    """(line, first module name below ``auvopt.nlp``) of the run-time imports of ``path``:
+    every import outside an ``if TYPE_CHECKING:`` block, function-level ones included."""
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    typing_only = {id(sub) for node in ast.walk(tree)
+                   if isinstance(node, ast.If) and isinstance(node.test, ast.Name)
+                   and node.test.id == "TYPE_CHECKING" for sub in ast.walk(node)}
+    out = []
+    for node in ast.walk(tree):
+        if id(node) in typing_only or not isinstance(node, ast.ImportFrom) or node.level:
+            continue
+        parts = (node.module or "").split(".")
+        if parts[:2] == ["auvopt", "nlp"] and len(parts) > 2:
+            out.append((node.lineno, parts[2]))
+    return out
+
+
+def test_nlp_modules_import_only_lower_layers() -> None:
+    root = package_dir("auvopt.nlp")
+    layer = {name: k for k, names in enumerate(NLP_LAYERS) for name in names}
+    found = {p.relative_to(root).parts[0].removesuffix(".py") for p in root.iterdir()
+             if p.suffix == ".py" or (p / "__init__.py").is_file()} - {"__init__"}
+    assert found == set(layer), f"modules without a layer: {sorted(found - set(layer))}"
+    bad = []
+    for path in sorted(root.rglob("*.py")):
+        own = path.relative_to(root).parts[0].removesuffix(".py")
+        if own == "__init__":
+            continue
+        for line, target in _runtime_nlp_imports(path):
+            if target != own and layer[target] >= layer[own]:
+                bad.append(f"{path.relative_to(root)}:{line} imports auvopt.nlp.{target}")
+    assert not bad, "imports against the layers of auvopt.nlp:\n" + "\n".join(bad)
+
+
+def test_acceptance_gives_a_verdict_and_never_calls_the_planner() -> None:
+    path = package_dir("auvopt.nlp") / "acceptance.py"
+    names = {name for _, name in imported_modules(path, "auvopt.nlp")}
+    assert not {"auvopt.nlp.planner", "auvopt.nlp.outcome"} & names

@@ -27,19 +27,20 @@ from auvopt.nlp.acceptance import (
     above_guess,
     accept,
     checked_mission,
-    fallback,
     status_of,
-    with_earliest,
 )
 from auvopt.nlp.candidates import candidates
 from auvopt.nlp.clock import remaining
 from auvopt.nlp.extras import extras_for
-from auvopt.nlp.guess import BaselinePlan, Phase, phases_of, split_intervals
+from auvopt.nlp.guess import phases_of, split_intervals
 from auvopt.nlp.instance import make_instance
 from auvopt.nlp.models import model_for
 from auvopt.nlp.options import Objective, PlanOptions, parse_objective
+from auvopt.nlp.outcome import fallback, with_earliest
+from auvopt.nlp.prepared import Prepared
 from auvopt.nlp.proofs import check_battery, check_reachable, clearly_optimal
 from auvopt.nlp.relaxed import plan_relaxed
+from auvopt.nlp.replan import replan_with
 from auvopt.nlp.solvers import BuiltSolver, SolveResult, build_solver, solve, upgraded
 from auvopt.nlp.state import VehicleState
 from auvopt.nlp.transcription import Structure, Transcription
@@ -56,7 +57,7 @@ from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["ENERGY_SLACK", "PlanWarning", "Planner", "Prepared", "default_planner", "plan",
+__all__ = ["ENERGY_SLACK", "PlanWarning", "Planner", "Prepared", "default_planner", "plan", "replan",
            "status_of"]
 
 
@@ -64,28 +65,6 @@ __all__ = ["ENERGY_SLACK", "PlanWarning", "Planner", "Prepared", "default_planne
 class _Built:
     transcription: Transcription
     solvers: dict[Hashable, BuiltSolver]
-
-
-@dataclass(frozen=True)
-class Prepared:
-    """A mission made ready for the NLP (:meth:`Planner.prepare`).
-
-    Attributes
-    ----------
-    waypoints : list of Waypoint
-        The validated mission.
-    baseline : BaselinePlan
-        The timed rule-based plan: initial guess, and fallback where it is valid.
-    structure : Structure
-        The NLP's shape (the cache key of the built NLP).
-    phases : list of Phase
-        The phases of every leg, in baseline time.
-    """
-
-    waypoints: list[Waypoint]
-    baseline: BaselinePlan
-    structure: Structure
-    phases: list[Phase]
 
 
 class Planner:
@@ -182,7 +161,10 @@ class Planner:
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
         env = with_constraints(environment, constraints)
-        relaxed, spent = plan_relaxed(self, vehicle, waypoints, obj, env, opts, options)
+        relaxed, spent = plan_relaxed(
+            lambda free, wall: self.plan(vehicle, waypoints, obj, free,
+                                         **{**options, "max_wall_time": wall}),
+            vehicle, waypoints, env, opts)
         if relaxed is not None:
             return relaxed
         deadline = time.monotonic() + opts.max_wall_time - spent
@@ -207,8 +189,6 @@ class Planner:
                objective: str | Objective = "energy", environment: Environment | None = None,
                constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
         """See :func:`auvopt.replan` (:mod:`auvopt.nlp.replan`)."""
-        from auvopt.nlp.replan import replan_with
-
         return replan_with(self, trajectory, t, state, vehicle=vehicle, mission=mission,
                            objective=objective, environment=environment,
                            constraints=constraints, **options)
@@ -342,6 +322,79 @@ def plan(vehicle: Vehicle, waypoints: Sequence[Waypoint], objective: str | Objec
     SolverError
         Every try failed and no guess can stand in; the message names what was tried
         and what each guess breaks.
+
+    Examples
+    --------
+    The paper's Remus leg, 15 m across and 40 m down in 200 s, at least energy; and the
+    same leg as fast as it can be flown (a free arrival, ``t=None``):
+
+    >>> import auvopt
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> mission = [auvopt.Waypoint(t=0.0, x=0.0, y=0.0, z=0.0),
+    ...            auvopt.Waypoint(t=200.0, x=15.0, y=0.0, z=40.0)]
+    >>> best = auvopt.plan(remus, mission, objective="energy")
+    >>> print(best.status, f"{best.energy:.1f} J in {best.duration:.1f} s")
+    optimal 113.5 J in 200.0 s
+    >>> fastest = auvopt.plan(remus, [mission[0], auvopt.Waypoint(None, 15.0, 0.0, 40.0)],
+    ...                       objective="time")
+    >>> print(fastest.status, f"arrives at {fastest.end_time:.1f} s")
+    optimal arrives at 21.6 s
     """
     return default_planner().plan(vehicle, waypoints, objective, environment,
                                   constraints=constraints, **options)
+
+
+def replan(trajectory: Trajectory, t: float, state: VehicleState, *, vehicle: Vehicle,
+           mission: Sequence[Waypoint], objective: str | Objective = "energy",
+           environment: Environment | None = None,
+           constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
+    """Re-plan the rest of a mission from the vehicle's actual state at time ``t``.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The plan being flown (the old plan): its remainder is the first initial guess.
+    t : float
+        When the state holds [s], inside the mission and the old plan, before the
+        mission's last waypoint.
+    state : VehicleState
+        Position [m], yaw and pitch [rad] and surge speed through the water [m/s] at
+        ``t`` (:meth:`VehicleState.from_trajectory` reads it from a plan).
+    vehicle : Vehicle
+    mission : sequence of Waypoint
+        The original mission (the old plan's): the waypoints it reaches after ``t`` are
+        the rest of the mission, their times kept (free ones stay free).
+    objective : {"energy", "time", "weighted"}
+        As in :func:`auvopt.plan`.
+    environment : Environment, optional
+        What to plan in (a forecast current, seabed, zones), as in :func:`auvopt.plan`.
+    constraints : sequence of Constraint, optional
+        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
+        ``docs/constraints.md``), added to the environment's own.
+    **options
+        :class:`~auvopt.nlp.options.PlanOptions` fields; ``max_wall_time`` [s] bounds
+        the solves of the call together.
+
+    Returns
+    -------
+    Trajectory
+        The verified plan from ``t``: its first waypoint is the state's position at ``t``,
+        it starts with the state's yaw, (torpedo) pitch and, for a vehicle with
+        acceleration limits, surge speed (``docs/replanning.md`` says what is pinned), and
+        it passes :func:`~auvopt.verify.verify` against the remaining mission. ``message``
+        says which guess it was solved from.
+
+    Raises
+    ------
+    InvalidInput
+        ``t`` outside the mission or the old plan, no mission waypoint left after ``t``,
+        a state outside the vehicle's envelope (depth, ``max_speed``, torpedo
+        ``max_pitch``), malformed arguments; the message names the value and the limit.
+    InfeasibleMission
+        A proof that the remaining mission cannot be flown (as :func:`auvopt.plan`).
+    SolverError
+        No solve was accepted (there is no fallback: no guess starts in the state).
+    """
+    return replan_with(default_planner(), trajectory, t, state, vehicle=vehicle,
+                       mission=mission, objective=objective, environment=environment,
+                       constraints=constraints, **options)

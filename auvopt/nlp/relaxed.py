@@ -17,21 +17,17 @@ from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any
 
 from auvopt.environment import Environment
 from auvopt.errors import InfeasibleMission, SolverError
 from auvopt.mission import validate_mission
-from auvopt.nlp.options import Objective, PlanOptions
+from auvopt.nlp.options import PlanOptions
 from auvopt.trajectory import Status, Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.verify import verify
 from auvopt.waypoint import Waypoint
-
-if TYPE_CHECKING:
-    from auvopt.nlp.planner import Planner
 
 __all__ = ["RELAXED_NOTE", "RELAXED_SHARE", "plan_relaxed"]
 
@@ -42,10 +38,18 @@ RELAXED_NOTE = ("planned without the seabed, zone and user constraints, which do
                 "the result passes verify in the full environment")
 
 
-def plan_relaxed(planner: Planner, vehicle: Vehicle, waypoints: Sequence[Waypoint],
-                 objective: Objective, env: Environment | None, opts: PlanOptions,
-                 options: dict[str, Any]) -> tuple[Trajectory | None, float]:
-    """The relaxed plan if it verifies in ``env`` (else None), and the wall time spent."""
+#: the solve :func:`plan_relaxed` wraps: the mission planned in an environment, within a
+#: wall time [s] (the caller's ``plan`` with its objective and options)
+RelaxedSolve = Callable[[Environment | None, float], Trajectory]
+
+
+def plan_relaxed(solve: RelaxedSolve, vehicle: Vehicle, waypoints: Sequence[Waypoint],
+                 env: Environment | None, opts: PlanOptions
+                 ) -> tuple[Trajectory | None, float]:
+    """The relaxed plan if it verifies in ``env`` (else None), and the wall time spent.
+
+    ``solve(environment, wall_time)`` is the caller's own solve of the mission (it is not
+    called when ``env`` has none of the seabed, zones or constraints)."""
     if env is None or (env.seabed is None and not env.zones and not env.constraints):
         return None, 0.0
     # the waypoints against the full environment first (a waypoint on land is refused
@@ -56,8 +60,7 @@ def plan_relaxed(planner: Planner, vehicle: Vehicle, waypoints: Sequence[Waypoin
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # a relaxed fallback is not reported
-            out = planner.plan(vehicle, waypoints, objective, free, **{
-                **options, "max_wall_time": opts.max_wall_time * RELAXED_SHARE})
+            out = solve(free, opts.max_wall_time * RELAXED_SHARE)
     except (SolverError, InfeasibleMission):
         return None, time.monotonic() - start
     spent = time.monotonic() - start

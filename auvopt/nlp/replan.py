@@ -1,5 +1,6 @@
 """Re-planning the rest of a mission from the vehicle's actual state
-(``docs/replanning.md``).
+(``docs/replanning.md``): :func:`replan_with` a given planner, below the planner that
+offers it as :meth:`~auvopt.nlp.planner.Planner.replan` and :func:`auvopt.replan`.
 
 The remaining mission is the state's position at ``t`` followed by the original
 mission's waypoints the old plan reaches after ``t`` (their times kept). It is solved
@@ -38,6 +39,7 @@ from auvopt.nlp.clock import remaining
 from auvopt.nlp.guess import BaselinePlan, phases_of, split_intervals
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.options import Objective, PlanOptions, parse_objective
+from auvopt.nlp.prepared import Prepared
 from auvopt.nlp.solvers import Bounds, SolveResult, solve
 from auvopt.nlp.state import VehicleState
 from auvopt.nlp.transcription import Structure, Transcription
@@ -46,9 +48,9 @@ from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint, wrap_angle
 
 if TYPE_CHECKING:
-    from auvopt.nlp.planner import Planner, Prepared
+    from auvopt.nlp.planner import Planner
 
-__all__ = ["OLD_PLAN", "remaining_mission", "replan", "replan_with"]
+__all__ = ["OLD_PLAN", "remaining_mission", "replan_with"]
 
 #: the label of the guess made of the old plan's remainder
 OLD_PLAN = "the old plan's remainder"
@@ -190,8 +192,6 @@ def _old_plan_prepared(trajectory: Trajectory, t: float, state: VehicleState,
                        arrivals: list[float], first: Prepared, opts: PlanOptions
                        ) -> Prepared:
     """The old plan's remainder as a prepared guess, on its own phase grid."""
-    from auvopt.nlp.planner import Prepared
-
     plan_b = _old_plan_guess(trajectory, t, state, arrivals, first.baseline)
     model = first.structure.model
     phases = phases_of(model, plan_b)
@@ -205,7 +205,7 @@ def replan_with(planner: Planner, trajectory: Trajectory, t: float, state: Vehic
                 objective: str | Objective = "energy", environment: Environment | None = None,
                 constraints: Sequence[Constraint] | None = None, **options: Any
                 ) -> Trajectory:
-    """:func:`replan` with a given planner (and its cache of built NLPs)."""
+    """:func:`~auvopt.replan` with a given planner (and its cache of built NLPs)."""
     obj, opts = parse_objective(objective), PlanOptions.from_kwargs(options)
     env = with_constraints(environment, constraints)
     if not isinstance(trajectory, Trajectory):
@@ -237,61 +237,3 @@ def replan_with(planner: Planner, trajectory: Trajectory, t: float, state: Vehic
             return replace(out, message="; ".join([note, *failures, out.message]))
         failures.append(f"{label} failed: {out}")
     raise SolverError(f"{vehicle.name}: re-plan at t={tt:g} s failed: " + "; ".join(failures))
-
-
-def replan(trajectory: Trajectory, t: float, state: VehicleState, *, vehicle: Vehicle,
-           mission: Sequence[Waypoint], objective: str | Objective = "energy",
-           environment: Environment | None = None,
-           constraints: Sequence[Constraint] | None = None, **options: Any) -> Trajectory:
-    """Re-plan the rest of a mission from the vehicle's actual state at time ``t``.
-
-    Parameters
-    ----------
-    trajectory : Trajectory
-        The plan being flown (the old plan): its remainder is the first initial guess.
-    t : float
-        When the state holds [s], inside the mission and the old plan, before the
-        mission's last waypoint.
-    state : VehicleState
-        Position [m], yaw and pitch [rad] and surge speed through the water [m/s] at
-        ``t`` (:meth:`VehicleState.from_trajectory` reads it from a plan).
-    vehicle : Vehicle
-    mission : sequence of Waypoint
-        The original mission (the old plan's): the waypoints it reaches after ``t`` are
-        the rest of the mission, their times kept (free ones stay free).
-    objective : {"energy", "time", "weighted"}
-        As in :func:`auvopt.plan`.
-    environment : Environment, optional
-        What to plan in (a forecast current, seabed, zones), as in :func:`auvopt.plan`.
-    constraints : sequence of Constraint, optional
-        Conditions on position and time (:class:`~auvopt.constraints.Constraint`,
-        ``docs/constraints.md``), added to the environment's own.
-    **options
-        :class:`~auvopt.nlp.options.PlanOptions` fields; ``max_wall_time`` [s] bounds
-        the solves of the call together.
-
-    Returns
-    -------
-    Trajectory
-        The verified plan from ``t``: its first waypoint is the state's position at ``t``,
-        it starts with the state's yaw, (torpedo) pitch and, for a vehicle with
-        acceleration limits, surge speed (``docs/replanning.md`` says what is pinned), and
-        it passes :func:`~auvopt.verify.verify` against the remaining mission. ``message``
-        says which guess it was solved from.
-
-    Raises
-    ------
-    InvalidInput
-        ``t`` outside the mission or the old plan, no mission waypoint left after ``t``,
-        a state outside the vehicle's envelope (depth, ``max_speed``, torpedo
-        ``max_pitch``), malformed arguments; the message names the value and the limit.
-    InfeasibleMission
-        A proof that the remaining mission cannot be flown (as :func:`auvopt.plan`).
-    SolverError
-        No solve was accepted (there is no fallback: no guess starts in the state).
-    """
-    from auvopt.nlp.planner import default_planner
-
-    return replan_with(default_planner(), trajectory, t, state, vehicle=vehicle,
-                       mission=mission, objective=objective, environment=environment,
-                       constraints=constraints, **options)

@@ -22,10 +22,11 @@ import numpy as np
 
 from auvopt.environment import Environment
 from auvopt.errors import AuvoptError, InfeasibleMission
-from auvopt.nlp.acceptance import PlanWarning, finish, status_of
+from auvopt.nlp.acceptance import PlanWarning, status_of
 from auvopt.nlp.clock import remaining
 from auvopt.nlp.instance import Instance, make_instance
 from auvopt.nlp.options import Objective, PlanOptions
+from auvopt.nlp.outcome import finish
 from auvopt.nlp.planner import Planner
 from auvopt.nlp.solvers import SolveResult, solve
 from auvopt.nlp.transcription import Structure, Transcription

@@ -25,7 +25,7 @@ from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Kind, Vehicle
 
 if TYPE_CHECKING:
-    from auvopt.nlp.planner import Prepared
+    from auvopt.nlp.prepared import Prepared
 
 __all__ = ["FIRST", "LOCAL_VERDICTS", "NEAR_SIDE", "Try", "alternatives", "hits_floor", "noted",
            "other_back_end",
