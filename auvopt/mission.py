@@ -27,7 +27,7 @@ def validate_mission(
 ) -> list[Waypoint]:
     """Check a mission and return it as a list.
 
-    Rules: at least two :class:`Waypoint` objects; the first has a time; given times
+    Rules: at least two :class:`~auvopt.Waypoint` objects; the first has a time; given times
     strictly increase; when ``require_times`` every time is given; every depth satisfies
     ``0 <= z <= vehicle.max_depth``.
 

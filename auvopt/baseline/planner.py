@@ -127,6 +127,31 @@ def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
         rules cannot fly a leg, which says nothing of other trajectories (the message says
         so): the error names the limit, both numbers, the leg, and for an early arrival
         the earliest arrival the rules can make (``err.earliest_arrival``).
+
+    Examples
+    --------
+    The paper's Remus leg: the rules pitch down, dive at the pitch limit past the stop,
+    reset the pitch, turn round and come back:
+
+    >>> import auvopt
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> mission = [auvopt.Waypoint(t=0.0, x=0.0, y=0.0, z=0.0),
+    ...            auvopt.Waypoint(t=200.0, x=15.0, y=0.0, z=40.0)]
+    >>> base = auvopt.check_path(remus, mission)
+    >>> base.actions
+    ['set pitch', 'go straight', 'set pitch', 'set yaw', 'go straight', 'stop']
+    >>> print(f"{base.energy:.1f} J")
+    10978.2 J
+
+    An arrival too early for the rules raises, naming the limit and the earliest arrival
+    they can make:
+
+    >>> early = [mission[0], auvopt.Waypoint(t=5.0, x=15.0, y=0.0, z=40.0)]
+    >>> try:
+    ...     auvopt.check_path(remus, early)
+    ... except auvopt.InfeasibleMission as err:
+    ...     print(err.limit, f"{err.earliest_arrival:.1f} s")
+    arrival_time 41.0 s
     """
     from auvopt.verify import verify  # the checker is independent of this module
 

@@ -395,7 +395,7 @@ class AcousticRange(Constraint):
     def repair(self, points: FloatArray, times: FloatArray
                ) -> tuple[FloatArray, NDArray[np.bool_]]:
         """The guess's nodes inside the window moved straight towards the node to
-        :data:`REPAIR_SHARE` of the range (where they are farther); active: those nodes."""
+        ``REPAIR_SHARE`` (0.9) of the range (where they are farther); active: those nodes."""
         pts = np.array(points, dtype=np.float64).reshape(-1, 3)
         active = ~self._outside(times, len(pts))
         node = self.node_position(times)
@@ -406,7 +406,7 @@ class AcousticRange(Constraint):
 
     def outline(self) -> list[FloatArray]:
         """A fixed node: the circle of radius ``R`` about its ``(x, y)`` (the footprint at
-        its depth; :data:`CIRCLE_POINTS` points, the first repeated last). A trajectory
+        its depth; ``CIRCLE_POINTS`` (64) points, the first repeated last). A trajectory
         node: its x-y track. A callable node: none."""
         if self._point is not None:
             a = np.linspace(0.0, 2.0 * math.pi, CIRCLE_POINTS)
@@ -436,9 +436,10 @@ class AcousticLink(AcousticRange):
 
         SL - TL(r) - NL >= SNR_min,   TL(r) = k 10 log10(r) + (r / 1000) alpha(f)
 
-    ``r = |p - n(t)|`` [m], ``TL`` Thorp's loss (:func:`transmission_loss`). ``TL`` is
-    strictly increasing, so the budget holds iff ``r <= R`` with ``R`` the root of
-    ``TL(R) = SL - NL - SNR_min`` (:attr:`max_range`): the planner enforces that range
+    ``r = |p - n(t)|`` [m], ``TL`` Thorp's loss
+    (:func:`~auvopt.constraints.transmission_loss`). ``TL`` is strictly increasing, so the
+    budget holds iff ``r <= R`` with ``R`` the root of ``TL(R) = SL - NL - SNR_min``
+    (:attr:`~auvopt.AcousticRange.max_range`): the planner enforces that range
     (:meth:`AcousticRange.symbolic`), the verifier the margin in dB (:meth:`clearance`).
 
     Parameters

@@ -7,7 +7,7 @@ vehicle is:
 
 - :meth:`Constraint.symbolic` builds the CasADi expression(s) the planner enforces at
   the chord samples of every grid interval (the fractions ``j/(n+1)``, ``j = 0..n``, of
-  each chord, and at every one of :attr:`Constraint.breakpoints` inside an interval);
+  each chord, and at every one of its ``breakpoints`` inside an interval);
 - :meth:`Constraint.clearance` computes the exact value(s) with numpy; the verifier
   evaluates it at its dense samples, so it is the claim the plan is held to. Write it
   independently of ``symbolic``: if the two disagree, the verifier catches it.
@@ -54,7 +54,7 @@ class _Identity:
 class Constraint:
     """A condition ``g(p, t) >= 0`` on the vehicle's position ``p`` [m] at time ``t`` [s].
 
-    Subclass it and give :attr:`name`, :meth:`symbolic` and :meth:`clearance`; everything
+    Subclass it and give ``name``, :meth:`symbolic` and :meth:`clearance`; everything
     else has a default. The library's own :class:`~auvopt.constraints.OperatingArea`,
     :class:`~auvopt.constraints.AcousticRange` and
     :class:`~auvopt.constraints.AcousticLink` are subclasses like any other.
@@ -129,7 +129,7 @@ class Constraint:
 
     @property
     def label(self) -> str:
-        """:attr:`name`, or the class name when it is empty."""
+        """``name``, or the class name when it is empty."""
         return self.name or type(self).__name__
 
     @property

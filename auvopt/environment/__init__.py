@@ -4,7 +4,7 @@ Coordinates: ``x, y`` horizontal [m], ``z`` depth [m] positive down (``z = 0`` i
 surface), ``t`` mission time [s]. Every field evaluates in numpy (for checking) and as a
 CasADi expression (for the NLP) with the same formula; gridded fields use one CasADi
 B-spline interpolant for both. All objects are immutable, compared and hashed by
-content (:attr:`key`) and picklable.
+content (their ``key``) and picklable.
 """
 
 from auvopt.environment.currents import (

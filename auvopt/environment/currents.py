@@ -372,7 +372,8 @@ class DepthProfileCurrent(CurrentField):
     def spline_jet(self, z: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The current, its Jacobian and Hessians at chord midpoints ``z`` ``(n, 3)``:
         shapes ``(n, 3)``, ``(n, 3, 3)``, ``(n, 3, 3, 3)`` (numpy, the same spline as
-        :meth:`symbolic`; only the depth derivatives are nonzero)."""
+        :meth:`~auvopt.environment.CurrentField.symbolic`; only the depth derivatives are
+        nonzero)."""
         val, grad, hess = self._spline.derivatives(np.ascontiguousarray(z[:, 2:3]))
         n, m = val.shape
         c, jac, hes = np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3, 3, 3))
@@ -448,7 +449,7 @@ class GriddedCurrent(CurrentField):
     def spline_jet(self, z: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The current, its Jacobian and Hessians in ``z = (x, y, z[, t])`` at chord
         midpoints ``z`` ``(n, nz)``: shapes ``(n, 3)``, ``(n, 3, nz)``, ``(n, 3, nz, nz)``
-        (numpy, the same spline as :meth:`symbolic`)."""
+        (numpy, the same spline as :meth:`~auvopt.environment.CurrentField.symbolic`)."""
         val, grad, hess = self._spline.derivatives(np.ascontiguousarray(z))
         n, m = val.shape
         nz = z.shape[1]

@@ -67,6 +67,29 @@ def load_ocean(current: PathLike | None = None, seabed: PathLike | None = None, 
     current_names, seabed_names : mapping, optional
         Variable and axis names for the loaders (``{"u": "uo", "x": "lon"}``,
         ``{"elevation": "z"}``), where the CF attributes do not say.
+
+    Examples
+    --------
+    Files shaped like a CMEMS current and a GEBCO bathymetry (written by
+    :mod:`auvopt.scenarios.ocean`), read about an origin at 43.40 N 7.30 E (needs the
+    ``netcdf`` and ``geo`` extras):
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import auvopt
+    >>> from auvopt.scenarios import ocean
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> ocean.write_cmems(folder / "cmems.nc")
+    >>> ocean.write_gebco(folder / "gebco.nc")
+    >>> env = auvopt.load_ocean(folder / "cmems.nc", folder / "gebco.nc",
+    ...                         origin=(43.40, 7.30), min_altitude=10.0)
+    >>> type(env.current).__name__, type(env.seabed).__name__, env.min_altitude
+    ('GriddedCurrent', 'GriddedSeabed', 10.0)
+    >>> print(f"seabed under the origin: {env.seabed.depth([[0.0, 0.0]])[0]:.1f} m")
+    seabed under the origin: 490.8 m
+    >>> u, v, w = env.current.velocity([[0.0, 0.0, 5.0]], 0.0)[0]
+    >>> print(f"current there at 5 m: ({u:.2f}, {v:.2f}) m/s")
+    current there at 5 m: (-0.39, 0.48) m/s
     """
     field, floor = None, None
     if current is not None:

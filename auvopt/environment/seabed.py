@@ -70,8 +70,8 @@ class FlatSeabed(Seabed):
     Parameters
     ----------
     depth : float
-        Water depth ``> 0`` [m]; stored as :attr:`water_depth` (``depth`` is the method
-        :meth:`Seabed.depth`).
+        Water depth ``> 0`` [m]; stored as ``water_depth`` (``depth`` is the method
+        :meth:`~auvopt.environment.Seabed.depth`).
     """
 
     water_depth: float
@@ -101,7 +101,7 @@ class Seamount(Seabed):
     Parameters
     ----------
     depth : float
-        Far-field water depth ``> 0`` [m]; stored as :attr:`water_depth`.
+        Far-field water depth ``> 0`` [m]; stored as ``water_depth``.
     height : float
         Height of the summit above the far-field seabed ``>= 0`` [m].
     x0, y0 : float
@@ -151,7 +151,7 @@ class GriddedSeabed(Seabed):
     x, y : array_like, shapes (nx,), (ny,)
         Strictly increasing axes [m], each ``>= 2`` points.
     depth : array_like, shape (nx, ny)
-        Seabed depth [m], positive down; stored as :attr:`depths`.
+        Seabed depth [m], positive down; stored as ``depths``.
     """
 
     x: FloatArray

@@ -220,7 +220,7 @@ def leg_profile(x0: float, y0: float, z0: float, psi0: float, x1: float, y1: flo
                 min_turn_radius: float, max_yaw_rate: float, max_pitch: float,
                 max_pitch_rate: float) -> LegProfile | None:
     """The one-speed Dubins-style leg of the module docstring, or None when no speed in
-    the bounds and no number of loiter turns up to :data:`MAX_LOOPS` fits."""
+    the bounds and no number of loiter turns up to ``MAX_LOOPS`` (400) fits."""
     q, dz = max_pitch_rate, z1 - z0
     gamma_max = PITCH_SHARE * max_pitch
     v_lo = max(min_speed * (1 + _SPEED_MARGIN), 1e-6)

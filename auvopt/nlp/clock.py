@@ -33,7 +33,7 @@ def remaining(deadline: float) -> float:
 
 class StopAt(ca.Callback):
     """An ``nlpsol`` iteration callback that asks the solver to stop once
-    ``time.monotonic()`` passes :attr:`deadline`; :attr:`tripped` says whether it did.
+    ``time.monotonic()`` passes ``deadline``; ``tripped`` says whether it did.
 
     Parameters
     ----------

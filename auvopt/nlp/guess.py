@@ -5,7 +5,7 @@
 2. :func:`phases_of` cuts each leg into NLP phases, as the kind model says: one per leg
    for hover and torpedo; for a glider one per run of dives or climbs of the baseline
    (or ``yoyos`` pairs).
-3. :func:`resample` samples the baseline at the NLP's node times (time-warped onto the
+3. ``resample`` samples the baseline at the NLP's node times (time-warped onto the
    mission's own arrival times) and derives the interval controls from the chords.
 """
 

@@ -151,7 +151,7 @@ def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[in
                length_scale: float, guess: Guess | None = None,
                times: FloatArray | None = None) -> FloatArray:
     """The guess path (absolute positions, shape (N+1, 3)) clear of the seabed and zones,
-    and moved by the constraints' repairs (:func:`_repaired`; needs the node ``times``).
+    and moved by the constraints' repairs (``_repaired``; needs the node ``times``).
 
     ``leg_ends``: node index ranges ``(first, last)`` of each leg; the nodes at the ends
     (mission waypoints) are never moved.

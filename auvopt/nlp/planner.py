@@ -57,8 +57,8 @@ from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["ENERGY_SLACK", "PlanWarning", "Planner", "Prepared", "default_planner", "plan", "replan",
-           "status_of"]
+__all__ = ["ENERGY_SLACK", "PlanWarning", "Planner", "Prepared", "default_planner", "plan",
+           "replan", "status_of"]
 
 
 @dataclass

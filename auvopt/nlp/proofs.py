@@ -99,7 +99,7 @@ def _earliest(parts: Sequence[tuple[str, str, float, float]], t0: float, dt: flo
 
 def check_reachable(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[bool],
                     environment: Environment | None) -> None:
-    """Raise :class:`InfeasibleMission` for a leg no trajectory can fly in time (the
+    """Raise :class:`~auvopt.InfeasibleMission` for a leg no trajectory can fly in time (the
     mean-speed bound) or, with a free arrival, at all (a uniform current it cannot beat).
 
     ``fixed[i]``: whether waypoint ``i``'s time binds (else the leg's arrival is free).
@@ -175,7 +175,7 @@ def clearly_optimal(vehicle: Vehicle, waypoints: Sequence[Waypoint], energy: flo
 
 def check_battery(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[bool],
                   environment: Environment | None) -> None:
-    """Raise :class:`InfeasibleMission` when the energy lower bound of the timed legs
+    """Raise :class:`~auvopt.InfeasibleMission` when the energy lower bound of the timed legs
     (see the module docstring) exceeds the battery."""
     if not math.isfinite(vehicle.battery_capacity):
         return

@@ -169,7 +169,7 @@ COMPILE_AFTER = 3
 def _ipopt(tr: Transcription, opts: dict[str, Any], stop: StopAt) -> BuiltSolver:
     """IPOPT in CasADi's virtual machine, or compiled (:mod:`auvopt.nlp.compiled`) when the
     NLP has no Python derivative callbacks: at once with ``AUVOPT_COMPILE=wait``, after
-    :data:`COMPILE_AFTER` uses with ``auto``."""
+    ``COMPILE_AFTER`` uses with ``auto``."""
     vm = ca.nlpsol("auvopt_ipopt", "ipopt", tr.nlp, opts)
     if tr.derivatives:  # Python callbacks cannot be generated as C
         return BuiltSolver(vm, "ipopt", stop)
@@ -192,7 +192,7 @@ def _start_compile(solver: BuiltSolver) -> BuiltSolver:
 
 def upgraded(solver: BuiltSolver) -> BuiltSolver:
     """``solver`` handed out once more: compiled from the disk cache or with its compile
-    started at its :data:`COMPILE_AFTER`-th use, and its compiled twin once the background
+    started at its ``COMPILE_AFTER``-th use, and its compiled twin once the background
     compile is over (the virtual machine's solver again when the compile failed)."""
     solver.uses += 1
     if solver.compile_opts is not None and solver.uses >= COMPILE_AFTER:
@@ -210,7 +210,7 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
     has them, see :attr:`~auvopt.nlp.transcription.Transcription.derivatives`, else
     compiled to C where it can be, :mod:`auvopt.nlp.compiled`), ``sqp-osqp``
     as :class:`~auvopt.nlp.sqp.SqpSolver` (its derivatives and OSQP workspace built once
-    per transcription; ``warm``: at most :data:`WARM_SQP_MAX_ITER` iterations)."""
+    per transcription; ``warm``: at most ``WARM_SQP_MAX_ITER`` iterations)."""
     ng = int(tr.nlp["g"].numel())
     if name == "fatrop":
         if equality is None:

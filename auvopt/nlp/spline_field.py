@@ -13,7 +13,7 @@ field) and ``z0`` a frozen copy of it:
 
 The Taylor data ``(z0, c, J)`` and ``H`` come from the field's ``spline_jet``: one numpy
 evaluation of the spline's values, gradients and Hessians at all midpoints at once (a
-tensor-product contraction, :mod:`auvopt.environment._bspline`), shared by ``jac_g`` and
+tensor-product contraction, ``auvopt.environment._bspline``), shared by ``jac_g`` and
 ``hess_lag`` at the same iterate; everything else is spline-free SX. A 4-D
 ``(x, y, z, t)`` field's Hessian costs several times less this way than through CasADi's
 derivative splines.

@@ -318,7 +318,7 @@ def install(trajectory: Trajectory | Sequence[Waypoint], mobility_model: Any) ->
 
     For each waypoint ``(t, x, y, z)``: ``mobility_model.AddWaypoint(ns.Waypoint(
     ns.Seconds(t), ns.Vector(x, y, z)))``, in auvopt's frame (``z`` depth, positive
-    down). The model then moves exactly like :meth:`Trajectory.positions` (straight,
+    down). The model then moves exactly like :meth:`~auvopt.Trajectory.positions` (straight,
     constant-velocity segments), up to ns-3's time resolution (1 ns by default). It
     stays at the first waypoint before its time and at the last one after.
 

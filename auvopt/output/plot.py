@@ -126,7 +126,7 @@ def plot_xz(trajectories: Mapping[str, Sequence[Trajectory]],
             path: str | os.PathLike[str]) -> Path:
     """Draw x-z paths, one panel per vehicle (like Figure 7 of Franchi et al., 2018).
 
-    Each path is sampled densely with :meth:`Trajectory.positions` (plus its waypoint
+    Each path is sampled densely with :meth:`~auvopt.Trajectory.positions` (plus its waypoint
     times, so corners are exact); the depth axis points down (``z`` positive down).
 
     Parameters

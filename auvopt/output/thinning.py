@@ -73,7 +73,7 @@ def _chord_errors(times: FloatArray, points: FloatArray, i: int, j: int) -> Floa
     """Distances [m] of the waypoints strictly between ``i`` and ``j`` from the chord.
 
     The chord point at ``t_k`` is ``p_i + (p_j - p_i) (t_k - t_i)/(t_j - t_i)``, the
-    interpolation of :meth:`Trajectory.positions` (fraction 1 for a zero-length span).
+    interpolation of :meth:`~auvopt.Trajectory.positions` (fraction 1 for a zero-length span).
     Returns an array of shape ``(j - i - 1,)``.
     """
     span = times[j] - times[i]

@@ -220,7 +220,7 @@ def plot_trajectory(trajectories: Trajectory | Sequence[Trajectory],
                     environment: Environment | None = None, title: str = "") -> Any:
     """Draw trajectories in plan view, depth profile and/or 3-D, with the environment.
 
-    Paths are sampled densely with :meth:`Trajectory.positions` (plus the waypoint times);
+    Paths are sampled densely with :meth:`~auvopt.Trajectory.positions` (plus the waypoint times);
     baselines are dashed; the first trajectory's waypoints are marked. With an
     ``environment``: zones (grown by their margins) as discs in the plan view and as
     their x-z sections in the profile; every constraint's outline (an operating area, an

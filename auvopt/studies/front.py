@@ -71,7 +71,7 @@ POINT_OVERHEAD = 60.0
 
 def patience(parts: Sequence[SweepTask]) -> float:
     """How long an engine may wait for the next chunk to finish [s]: the largest chunk's
-    points, each within its solves' ``max_wall_time`` plus :data:`POINT_OVERHEAD`."""
+    points, each within its solves' ``max_wall_time`` plus ``POINT_OVERHEAD`` (60 s)."""
     return max((p.size * (p.options.max_wall_time + POINT_OVERHEAD) for p in parts),
                default=math.inf)
 
@@ -146,7 +146,7 @@ class TradeoffResult:
         return float(self.arrival_times[ok][int(np.argmax(dist))])
 
     def rows(self) -> list[dict[str, Any]]:
-        """One dict per point, with the :data:`CSV_COLUMNS` keys."""
+        """One dict per point, with the ``CSV_COLUMNS`` keys."""
         return [dict(zip(CSV_COLUMNS, (self.vehicle, float(t), float(e), float(b), str(s),
                                        int(i), float(sec), m)))
                 for t, e, b, s, i, sec, m in zip(self.arrival_times, self.energies,
@@ -155,7 +155,7 @@ class TradeoffResult:
                                                   self.messages)]
 
     def to_csv(self, path: str | Path | IO[str]) -> Path | None:
-        """Write the front as CSV (columns :data:`CSV_COLUMNS`) to a file path (returned) or
+        """Write the front as CSV (columns ``CSV_COLUMNS``) to a file path (returned) or
         an open text stream (left open; returns None)."""
         if not isinstance(path, (str, os.PathLike)):
             self._write_csv(path)
@@ -176,7 +176,7 @@ class TradeoffResult:
         Keys ``vehicle``, ``start`` and ``stop`` (``t`` [s], ``x``, ``y``, ``z`` [m]),
         ``earliest_arrival``, ``energy_optimal_arrival``, ``knee`` [s] (null when
         unknown), ``energy_optimal_energy`` [J] and ``points``: one object per point with
-        the :data:`CSV_COLUMNS` keys. A number that is not finite (the energy of an
+        the ``CSV_COLUMNS`` keys. A number that is not finite (the energy of an
         infeasible point) is the string ``"nan"`` or ``"inf"``, as in trajectory files.
         """
         def opt(value: float | None) -> float | str | None:
@@ -363,6 +363,20 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     -------
     TradeoffResult
         Infeasible times are kept, with status ``"infeasible"``.
+
+    Examples
+    --------
+    The paper's Remus leg at three arrival times: the later, the cheaper.
+
+    >>> import auvopt
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> start = auvopt.Waypoint(t=0.0, x=0.0, y=0.0, z=0.0)
+    >>> stop = auvopt.Waypoint(t=None, x=15.0, y=0.0, z=40.0)
+    >>> front = auvopt.tradeoff(remus, start, stop, arrival_times=[30.0, 60.0, 120.0])
+    >>> print(f"earliest feasible arrival {front.earliest_arrival:.1f} s")
+    earliest feasible arrival 21.6 s
+    >>> [f"{e:.1f}" for e in front.energies]
+    ['5597.9', '1311.2', '317.7']
     """
     opts = PlanOptions.from_kwargs(options)
     env = with_constraints(environment, constraints)

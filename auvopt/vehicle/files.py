@@ -4,7 +4,7 @@ A vehicle file has the text keys ``name``, ``kind``, ``description`` and ``sourc
 the tables ``[limits]``, ``[power]``, for a glider ``[glide]``, and the optional
 ``[dynamics]``. Every number of ``[limits]``, ``[power]`` and ``[glide]`` carries its SI
 unit in its key's name (``max_speed_m_s``). Which keys a kind takes, which are optional,
-their defaults and their admissible ranges are one table, :data:`_SCHEMA`; every fault
+their defaults and their admissible ranges are one table, ``_SCHEMA``; every fault
 raises :class:`~auvopt.VehicleFileError` naming the file and the dotted key.
 
 ``[dynamics]`` (optional, every key optional; absent means the paper's model)::
@@ -73,7 +73,7 @@ class _Key:
         Whether ``inf`` is admissible (it means no limit).
     default_from : str or None
         When the key is absent, take the value of this other field (which comes earlier
-        in :data:`_SCHEMA`) instead of ``default``.
+        in ``_SCHEMA``) instead of ``default``.
     """
 
     section: str
@@ -271,7 +271,7 @@ def _check_glider_dynamics(kind: Kind, values: Mapping[str, float],
 
 
 def _build(data: Mapping[str, Any], file: str) -> Vehicle:
-    """Validate parsed TOML against :data:`_SCHEMA` and build the :class:`Vehicle`."""
+    """Validate parsed TOML against ``_SCHEMA`` and build the :class:`Vehicle`."""
     kind = _kind(data, file)
     tables = _tables(data, kind, file)
     name, description, source = (_text(data, k, file) for k in ("name", "description", "source"))
@@ -440,6 +440,26 @@ def load_vehicle(name_or_path: str | os.PathLike[str]) -> Vehicle:
     VehicleFileError
         If the file is missing, unreadable or malformed; the message names the file and
         the dotted key (``limits.max_speed_m_s``).
+
+    Examples
+    --------
+    A bundled vehicle by name, in SI units:
+
+    >>> import auvopt
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> remus.name, remus.kind.value, remus.max_depth, remus.max_speed
+    ('Remus', 'torpedo', 100.0, 2.3)
+
+    Your own file, here the bundled one with a shallower envelope:
+
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from auvopt.vehicle.files import bundled_text
+    >>> path = Path(tempfile.mkdtemp()) / "shallow.toml"
+    >>> text = bundled_text("remus").replace("max_depth_m = 100.0", "max_depth_m = 50.0")
+    >>> _ = path.write_text(text)
+    >>> auvopt.load_vehicle(path).max_depth
+    50.0
     """
     if isinstance(name_or_path, str) and not _is_path_text(name_or_path):
         return _load_named(name_or_path)

@@ -16,9 +16,11 @@ Model of the motion being checked (ns-3 ``WaypointMobilityModel`` semantics):
 Because the position is piecewise linear, bounds on ``z`` hold on the whole path when
 they hold at the nodes; the checker nevertheless samples densely (every waypoint time,
 every attitude knot time inside the span and ``samples_per_segment`` interior points of
-every segment) and re-simulates :meth:`Trajectory.positions` against the waypoints.
+every segment) and re-simulates :meth:`~auvopt.Trajectory.positions` against the
+waypoints.
 
-Tolerances are stated in :class:`Tolerances`. Two derived quantities are used throughout:
+Tolerances are stated in :class:`~auvopt.verify.Tolerances`. Two derived quantities are
+used throughout:
 
 - the *displacement tolerance* of a segment, ``eps = tol.position * max(1, |c|)`` with
   ``|c|`` the largest absolute coordinate of its two end points [m];
@@ -52,8 +54,9 @@ rest before the first and after the last, ``s_k - s_j <= a_max (dt_j + dt_k) / 2
 Without an environment (or with a calm one) and without the options every result is
 exactly that of the checks above.
 
-Every failed check becomes a :class:`Violation` that names the limit, the offending value,
-the bound and the time; :func:`verify` returns them all in a :class:`VerificationReport`.
+Every failed check becomes a :class:`~auvopt.verify.Violation` that names the limit, the
+offending value, the bound and the time; :func:`verify` returns them all in a
+:class:`~auvopt.verify.VerificationReport`.
 """
 
 from __future__ import annotations
@@ -170,7 +173,7 @@ def verify(
     - ``positions`` / ``velocities``: the Trajectory's interpolation re-simulated from the
       waypoints; ``position_jump``: equal times, ``|dp| > eps``.
     - hover: ``max_speed`` on ``|u_h|``, ``max_heave_speed`` on ``|w|`` (speed rule of
-      :class:`Tolerances`); ``heading_align`` on horizontally moving segments:
+      :class:`~auvopt.verify.Tolerances`); ``heading_align`` on horizontally moving segments:
       ``|wrap(psi(t_mid) - atan2(vy, vx))| <= heading_align``.
     - torpedo: ``max_speed`` on ``|v|``; ``min_speed`` (if > 0) on every timed segment,
       holds included;
@@ -223,7 +226,7 @@ def verify(
     mission : sequence of Waypoint, length >= 2
         The user's waypoints; ``t`` may be None (free time).
     tol : Tolerances, optional
-        Tolerances; :data:`DEFAULT_TOLERANCES` by default.
+        Tolerances; ``DEFAULT_TOLERANCES`` (``Tolerances()``) by default.
     allowed_pitch_jumps : sequence of float, optional
         Times [s] at which a torpedo's pitch may jump (the baseline's pitch reset, whose
         time is lumped into its ``set pitch`` hold).
@@ -256,6 +259,25 @@ def verify(
     InvalidInput
         For malformed arguments (a short mission, bad tolerances or jump times, an
         ``environment`` that is not an :class:`~auvopt.environment.Environment`).
+
+    Examples
+    --------
+    Every plan passes; the paper's baseline for the Remus does not, checked against a
+    vehicle slower than the one it was planned for:
+
+    >>> import auvopt
+    >>> from auvopt.verify import verify
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> mission = [auvopt.Waypoint(t=0.0, x=0.0, y=0.0, z=0.0),
+    ...            auvopt.Waypoint(t=200.0, x=15.0, y=0.0, z=40.0)]
+    >>> verify(remus, auvopt.plan(remus, mission), mission).passed
+    True
+    >>> slow = remus.with_options(max_speed=1.0, cruise_speed=1.0)
+    >>> report = verify(slow, auvopt.check_path(remus, mission), mission)
+    >>> report.passed, [v.name for v in report.violations]
+    (False, ['max_speed'])
+    >>> print(report.violations[0])  # doctest: +ELLIPSIS
+    max_speed: value 2.3 vs bound 1 at t = 3.5 s (...)
     """
     jumps = _validate_args(mission, tol, allowed_pitch_jumps, samples_per_segment)
     _validate_initial(initial_attitude, initial_speed)

@@ -16,7 +16,7 @@ every vehicle limit, the heading and pitch alignment, the glider's stall and buo
 turn radius, the acceleration limits and the propulsion power are evaluated on
 ``(v_w, dp_w)`` (:func:`auvopt.verify.core.make_segments` with ``current``). A segment
 with ``|v_w| <= still_speed`` (or ``|dp_w| <= eps``) is a hold: it drifts with the water.
-Waypoints and the re-simulation of :meth:`Trajectory.positions` stay on the ground path.
+Waypoints and the re-simulation of :meth:`~auvopt.Trajectory.positions` stay on the ground path.
 
 Acceleration limits (:func:`check_acceleration`, hover and torpedo). The surge speed of a
 timed segment is its mean speed through the water, ``s = |v_w|`` (torpedo) or the
@@ -40,7 +40,7 @@ Seabed and zones (:func:`check_clearance`). The samples are every waypoint, ever
 knot time strictly inside a timed segment and the interior points ``t0 + dt*k/(n+1)``,
 ``k = 1..n`` (``n = samples_per_segment``, the fractions the planner enforces), positions
 on the ground chord ``p_i + f dp``. ``seabed``: ``z <= floor(x, y) + depth`` with
-``floor = seabed depth - min_altitude`` (:meth:`Environment.floor`). ``no_go_zone``: the
+``floor = seabed depth - min_altitude`` (:meth:`~auvopt.Environment.floor`). ``no_go_zone``: the
 zone's exact clearance ``>= -position * max(1, max |coordinate|)``. The worst sample per
 segment (and per zone) is reported. A non-finite value fails its check.
 """
@@ -86,13 +86,13 @@ def active_environment(environment: object) -> Environment | None:
     Returns
     -------
     Environment or None
-        ``environment`` unless it is None or :attr:`Environment.is_calm` (then None, and
+        ``environment`` unless it is None or :attr:`~auvopt.Environment.is_calm` (then None, and
         the checks are exactly those without an environment).
 
     Raises
     ------
     InvalidInput
-        When ``environment`` is neither None nor an :class:`Environment`.
+        When ``environment`` is neither None nor an :class:`~auvopt.Environment`.
     """
     if environment is None:
         return None

@@ -115,7 +115,7 @@ def check_mission(traj: Trajectory, mission: Sequence[Waypoint], tol: Tolerances
     ``mission[0]`` must be the first trajectory waypoint and ``mission[-1]`` the last;
     a timed intermediate waypoint must be at ``positions(t)``; a free-time one
     (``t=None``) at some trajectory waypoint after the previous match and no later than
-    the next timed mission waypoint. Position test as in :func:`_allowance`.
+    the next timed mission waypoint. Position test as in ``_allowance``.
     """
     out = _check_end_times(traj, mission, tol)
     times, points = traj.times, traj.points

@@ -13,8 +13,9 @@ ns-3's ``WaypointMobilityModel`` flies): every bound on the nodes and intervals 
 the whole path, not only at the nodes (``docs/models.md`` §3–§4). The chord direction is
 exact for a constant-rate turn; only its length is the arc's times ``1/sinc(h*r/2)``.
 
-A kind is one subclass of :class:`KindModel` in its own module (:mod:`.hover`,
-:mod:`.torpedo`, :mod:`.glider`): its symbolic model (CasADi SX) for the transcription
+A kind is one subclass of :class:`KindModel` in its own module
+(:mod:`auvopt.nlp.models.hover`, :mod:`auvopt.nlp.models.torpedo`,
+:mod:`auvopt.nlp.models.glider`): its symbolic model (CasADi SX) for the transcription
 and the numeric pieces the initial guess and the result need.
 """
 
@@ -67,7 +68,7 @@ def direction(psi: ca.SX, theta: ca.SX | float) -> ca.SX:
 
 def _label(v: FloatArray, r: float) -> str:
     """The action of one interval at ground velocity ``v`` [m/s] and yaw rate ``r``
-    [rad/s] (:func:`moving_labels`)."""
+    [rad/s] (:func:`~auvopt.nlp.models.base.moving_labels`)."""
     if float(np.linalg.norm(v)) < HOLD_SPEED:
         return "turn" if abs(r) > YAW_RATE else "hold"
     if abs(float(v[2])) > DEPTH_RATE:
@@ -122,12 +123,12 @@ class KindModel:
         return len(self.control_names)
 
     def control(self, name: str) -> int:
-        """Index of control ``name`` in :attr:`control_names`."""
+        """Index of control ``name`` in ``control_names``."""
         return self.control_names.index(name)
 
     # -------------------------------------------------------------- symbolic model
     def params(self, vehicle: Vehicle) -> list[float]:
-        """The numeric values of :attr:`param_names` for ``vehicle``."""
+        """The numeric values of ``param_names`` for ``vehicle``."""
         raise NotImplementedError
 
     def rates(self, u: ca.SX, prm: ca.SX) -> ca.SX:
@@ -187,7 +188,8 @@ class KindModel:
 
     def labels(self, vel: FloatArray, yaw_rate: FloatArray) -> list[str]:
         """The action that starts each interval, from its ground velocity ``vel`` (N, 3)
-        [m/s] and yaw rate ``yaw_rate`` (N,) [rad/s] (:func:`moving_labels`)."""
+        [m/s] and yaw rate ``yaw_rate`` (N,) [rad/s]
+        (:func:`~auvopt.nlp.models.base.moving_labels`)."""
         return moving_labels(vel, yaw_rate)
 
     def speed_limits(self, vehicle: Vehicle, w: FloatArray

@@ -78,11 +78,11 @@ class Derivatives:
         return np.asarray(self._grad(w, p), dtype=float).ravel()
 
     def jac_g(self, w: FloatArray, p: FloatArray) -> FloatArray:
-        """Constraint Jacobian nonzeros, in the order of :attr:`jac_pattern`."""
+        """Constraint Jacobian nonzeros, in the order of ``jac_pattern``."""
         return _values(self._jac(w, p)[1])
 
     def hess_lag(self, w: FloatArray, p: FloatArray, sigma: float,
                  lam_g: FloatArray) -> FloatArray:
         """Upper-triangle Lagrangian Hessian nonzeros, in the order of
-        :attr:`hess_pattern`."""
+        ``hess_pattern``."""
         return _values(self._hess(w, p, sigma, lam_g))

@@ -55,7 +55,7 @@ class _Group:
 
 class Convexifier:
     """A positive definite ``P`` (upper triangle, fixed CSC pattern) from the Hessian's
-    upper-triangle nonzeros (:meth:`__call__`).
+    upper-triangle nonzeros (``__call__``).
 
     Parameters
     ----------

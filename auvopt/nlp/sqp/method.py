@@ -151,7 +151,7 @@ class SqpCore:
 
 
 class SqpSolver:
-    """An SQP solve with fixed limits on a shared :class:`SqpCore`.
+    """An SQP solve with fixed limits on a shared :class:`~auvopt.nlp.sqp.method.SqpCore`.
 
     Parameters
     ----------
@@ -305,8 +305,9 @@ _CORES: weakref.WeakKeyDictionary[Transcription, SqpCore] = weakref.WeakKeyDicti
 
 
 def sqp_solver(tr: Transcription, settings: SqpSettings) -> SqpSolver:
-    """The SQP of a transcription: its :class:`SqpCore` is built on the first call and
-    shared by every later one (the transcription owns it: one planner's, one thread's)."""
+    """The SQP of a transcription: its :class:`~auvopt.nlp.sqp.method.SqpCore` is built on
+    the first call and shared by every later one (the transcription owns it: one
+    planner's, one thread's)."""
     core = _CORES.get(tr)
     if core is None:
         core = SqpCore(tr.nlp, tr.derivatives)

@@ -84,11 +84,11 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
         Where to write (a file is created or overwritten, a stream left open); None
         writes nothing.
     format : str
-        One of :data:`FORMATS`: ``geojson``, ``kml``, ``moos``, ``qgc``, ``qgc-wpl``,
-        ``ros-json``, ``ros-yaml``.
+        One of :data:`~auvopt.output.formats.FORMATS`: ``geojson``, ``kml``, ``moos``,
+        ``qgc``, ``qgc-wpl``, ``ros-json``, ``ros-yaml``.
     origin : GeoFrame or (lat, lon), optional
         The geographic origin of the plane [deg]; needed by the map formats
-        (:data:`MAP_FORMATS`), unused by the others.
+        (:data:`~auvopt.output.formats.MAP_FORMATS`), unused by the others.
     start : str, datetime or numpy.datetime64, optional
         The epoch of mission time 0 (ISO 8601, UTC when no zone is given): UTC times in
         GeoJSON and KML, UNIX stamps in ROS.
@@ -112,6 +112,26 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
         For an unknown format, a map format without an origin, or a bad option.
     OSError
         If the file cannot be written.
+
+    Examples
+    --------
+    The paper's Remus leg, its plane's origin at 43.1 N 7.4 E, as GeoJSON text
+    (``path_or_stream=None``) and as a QGroundControl waypoint file:
+
+    >>> import json, tempfile
+    >>> from pathlib import Path
+    >>> import auvopt
+    >>> from auvopt.output import export
+    >>> remus = auvopt.load_vehicle("remus")
+    >>> traj = auvopt.check_path(remus, [auvopt.Waypoint(0.0, 0.0, 0.0, 0.0),
+    ...                                  auvopt.Waypoint(200.0, 15.0, 0.0, 40.0)])
+    >>> doc = json.loads(export(traj, None, "geojson", origin=(43.1, 7.4)))
+    >>> doc["type"], doc["features"][0]["geometry"]["type"]
+    ('FeatureCollection', 'LineString')
+    >>> path = Path(tempfile.mkdtemp()) / "remus.waypoints"
+    >>> text = export(traj, path, "qgc-wpl", origin=(43.1, 7.4))
+    >>> path.read_text().splitlines()[0]
+    'QGC WPL 110'
     """
     return write_text(render(traj, format, origin=origin, start=start, dt=dt,
                              tolerance=tolerance, constraints=constraints), path_or_stream)
