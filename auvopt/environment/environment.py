@@ -15,22 +15,23 @@ from auvopt.environment._base import Keyed
 from auvopt.environment._checks import FloatArray, as_points, nonnegative
 from auvopt.environment.currents import CurrentField, GriddedCurrent
 from auvopt.environment.seabed import GriddedSeabed, Seabed
-from auvopt.environment.zones import Cylinder, Sphere, Zone
+from auvopt.environment.zones import Zone
 from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.waypoint import Waypoint
 
 __all__ = ["Environment", "check_environment", "with_constraints"]
 
 
-def _zones(value: object) -> tuple[Cylinder | Sphere, ...]:
-    """``value`` as a tuple of zones (any sequence of :class:`Cylinder` / :class:`Sphere`)."""
+def _zones(value: object) -> tuple[Zone, ...]:
+    """``value`` as a tuple of zones (any sequence of :class:`Zone`: a :class:`Cylinder`,
+    a :class:`Sphere` or a user's own subclass)."""
     if isinstance(value, Zone) or not isinstance(value, Sequence) or isinstance(value, str):
-        raise InvalidInput(f"Environment.zones must be a sequence of Cylinder/Sphere, "
-                           f"got {value!r}")
+        raise InvalidInput(f"Environment.zones must be a sequence of zones (Cylinder, "
+                           f"Sphere or another Zone), got {value!r}")
     for i, zone in enumerate(value):
-        if not isinstance(zone, (Cylinder, Sphere)):
-            raise InvalidInput(f"Environment.zones[{i}] must be a Cylinder or Sphere, "
-                               f"got {zone!r}")
+        if not isinstance(zone, Zone):
+            raise InvalidInput(f"Environment.zones[{i}] must be a Zone (a Cylinder, a "
+                               f"Sphere or a subclass), got {zone!r}")
     return tuple(value)
 
 
@@ -50,8 +51,9 @@ class Environment(Keyed):
         Seabed depth; None: unbounded depth (only the vehicle's ``max_depth`` applies).
     min_altitude : float
         Minimum height above the seabed ``>= 0`` [m]; 0 by default.
-    zones : sequence of Cylinder or Sphere
-        No-go zones (stored as a tuple); none by default.
+    zones : sequence of Zone
+        No-go zones (:class:`Cylinder`, :class:`Sphere` or a user's :class:`Zone`
+        subclass; stored as a tuple); none by default.
     constraints : sequence of Constraint
         The user's own and the library's position-and-time constraints
         (:class:`~auvopt.constraints.Constraint`, ``docs/constraints.md``): each one's
@@ -61,7 +63,7 @@ class Environment(Keyed):
     current: CurrentField | None = None
     seabed: Seabed | None = None
     min_altitude: float = 0.0
-    zones: tuple[Cylinder | Sphere, ...] = ()
+    zones: tuple[Zone, ...] = ()
     constraints: tuple[Constraint, ...] = ()
 
     def __post_init__(self) -> None:

@@ -45,6 +45,7 @@ from auvopt.environment import (
     Seamount,
     Sphere,
     UniformCurrent,
+    Zone,
 )
 from auvopt.environment.files import (
     ZONE_KEYS,
@@ -395,9 +396,11 @@ def _describe_seabed(s: Seabed, min_altitude: float) -> str:
     return f"{text}, min altitude {min_altitude:g} m"
 
 
-def _describe_zone(z: Cylinder | Sphere) -> str:
+def _describe_zone(z: Zone) -> str:
     if isinstance(z, Sphere):
         shape = f"sphere at ({z.x:g}, {z.y:g}, {z.z:g})"
+    elif not isinstance(z, Cylinder):
+        shape = f"{type(z).__name__} at ({z.x:g}, {z.y:g})"
     else:
         depths = "" if not z.bounded else (
             f", z {'-inf' if z.z_min is None else f'{z.z_min:g}'}.."

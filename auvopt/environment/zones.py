@@ -17,6 +17,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from auvopt.constraints.base import Constraint
 from auvopt.environment._base import Keyed, check_symbol
 from auvopt.environment._checks import (
     FloatArray,
@@ -37,8 +38,17 @@ def _name(cls: str, value: object) -> str:
     return value
 
 
-class Zone(Keyed):
-    """A no-go zone: a solid of outer radius ``radius + margin`` about a centre."""
+class Zone(Keyed, Constraint):
+    """A no-go zone: a solid of outer radius ``radius + margin`` about a centre.
+
+    A zone is a :class:`~auvopt.constraints.Constraint` like any other (its
+    :meth:`symbolic` is the smooth ``g``, its :meth:`clearance` the exact ``c``, its
+    :meth:`outline` the horizontal circle of the outer radius): in
+    ``Environment.zones`` it also gets the detour guesses of ``docs/environment.md`` and
+    its violations are named ``no_go_zone``; in ``constraints=[...]`` it is checked by its
+    :attr:`label`. A subclass gives ``x``, ``y``, ``radius``, ``margin``, ``name``,
+    ``key``, ``_clearance`` and ``_symbolic``.
+    """
 
     x: float
     y: float
@@ -61,13 +71,27 @@ class Zone(Keyed):
         """The zone's name, or a description when it has none (for messages)."""
         return self.name or f"{type(self).__name__} at ({self.x:g}, {self.y:g})"
 
-    def clearance(self, points: ArrayLike) -> FloatArray:
-        """Exact signed clearance beyond the margin [m] at ``points`` of shape ``(n, 3)``.
+    def clearance(self, points: ArrayLike, t: ArrayLike | None = None) -> FloatArray:
+        """Exact signed clearance beyond the margin [m] at ``points`` of shape ``(n, 3)``
+        (any times ``t``: a zone does not move).
 
         Returns an ``(n,)`` array: 0 on the grown boundary, negative inside, positive
         outside (see the subclass for the formula).
         """
         return self._clearance(as_points(points, 3))
+
+    def symbolic(self, p: Any, t: Any) -> Any:
+        """:meth:`symbolic_clearance` of the point ``p`` (the time ``t`` is unused)."""
+        return self.symbolic_clearance(p)
+
+    def outline(self) -> list[FloatArray]:
+        """The horizontal circle of radius ``radius + margin`` about ``(x, y)`` (65
+        points, closed)."""
+        a = np.linspace(0.0, 2.0 * math.pi, 65)
+        r = self.outer_radius
+        circle: FloatArray = np.column_stack([self.x + r * np.cos(a), self.y + r * np.sin(a)])
+        circle[-1] = circle[0]
+        return [circle]
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """``clearance(points) < 0``: points inside the zone grown by its margin."""

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.environment import Environment
-from auvopt.environment.zones import Cylinder, Sphere
+from auvopt.environment.zones import Cylinder, Sphere, Zone
 
 __all__ = ["STRAIGHT", "Guess", "clear_path", "crab_yaw", "follow_path_yaw", "midpoint_current"]
 
@@ -70,16 +70,20 @@ def _lift(env: Environment, pos: FloatArray, margin: float) -> FloatArray:
     return out
 
 
-def _covers_depth(zone: Cylinder | Sphere, z: FloatArray) -> NDArray[np.bool_]:
+def _covers_depth(zone: Zone, z: FloatArray) -> NDArray[np.bool_]:
+    """The depths ``z`` at which a detour around ``zone`` is needed (every depth for a
+    zone other than a sphere or a depth-limited cylinder)."""
     if isinstance(zone, Sphere):
         out: NDArray[np.bool_] = np.abs(z - zone.z) < DETOUR * zone.outer_radius
         return out
+    if not isinstance(zone, Cylinder):
+        return np.ones(z.shape, dtype=bool)
     lo = -math.inf if zone.z_min is None else zone.z_min - zone.margin
     hi = math.inf if zone.z_max is None else zone.z_max + zone.margin
     return (z >= lo) & (z <= hi)
 
 
-def _detour(zone: Cylinder | Sphere, pos: FloatArray, a: FloatArray, b: FloatArray,
+def _detour(zone: Zone, pos: FloatArray, a: FloatArray, b: FloatArray,
             side: int) -> FloatArray:
     """Move the nodes of one leg (``a -> b``) that come near ``zone`` onto its detour arc."""
     c = np.asarray(zone.center_xy, dtype=float)

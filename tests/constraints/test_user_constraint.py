@@ -114,3 +114,50 @@ def test_plotted_and_exported(tmp_path) -> None:
     assert len(drawn) == 2 and drawn[0]["properties"]["name"] == "corridor"
     kml = export(traj, None, "kml", origin=(43.4, 7.3), constraints=[lane])
     assert "<name>constraints</name>" in kml and kml.count("<name>corridor</name>") == 2
+
+
+def test_a_zone_is_a_constraint_like_any_other() -> None:
+    remus = bundled("remus")
+    mission = [Waypoint(0.0, 0.0, 0.0, 10.0), Waypoint(200.0, 100.0, 0.0, 10.0)]
+    rock = auvopt.Cylinder(50.0, 2.0, radius=5.0, name="rock")
+    assert isinstance(rock, auvopt.Constraint)
+    traj = auvopt.plan(remus, mission, constraints=[rock])
+    assert verify(remus, traj, mission, constraints=[rock]).passed
+    # between the chord samples a straight chord may cut the circle by the sagitta of
+    # the sample spacing (docs/constraints.md §7): 22 samples on a 5.6 m chord (223.6 m
+    # in 40 intervals), spacing 0.254 m, sagitta 0.254^2 / (8 * 5 m) = 1.6 mm at most
+    p = traj.positions(np.linspace(0.0, 200.0, 20001))
+    assert float(np.min(rock.clearance(p))) >= -(223.6 / 40 / 22) ** 2 / (8 * 5.0)
+    straight = auvopt.plan(remus, mission)
+    assert {v.name for v in verify(remus, straight, mission, constraints=[rock]).violations} \
+        == {"rock"}
+    circle = rock.outline()[0]
+    assert np.hypot(circle[:, 0] - 50.0, circle[:, 1] - 2.0) == pytest.approx(5.0)
+
+
+class Box(auvopt.environment.Zone):
+    """A user's own zone: a vertical square prism of half-side ``radius`` (no dataclass)."""
+
+    def __init__(self, x: float, y: float, radius: float) -> None:
+        self.x, self.y, self.radius, self.margin, self.name = x, y, radius, 0.0, "box"
+
+    @property
+    def key(self) -> tuple[object, ...]:
+        return ("Box", self.x, self.y, self.radius)
+
+    def _clearance(self, p: np.ndarray) -> np.ndarray:
+        return np.maximum(np.abs(p[:, 0] - self.x), np.abs(p[:, 1] - self.y)) - self.radius
+
+    def _symbolic(self, p: ca.SX) -> ca.SX:
+        # outside the disc round the box's corners: conservative and smooth
+        return (p[0] - self.x) ** 2 + (p[1] - self.y) ** 2 - 2.0 * self.radius**2
+
+
+def test_an_environment_takes_a_users_own_zone() -> None:
+    remus = bundled("remus")
+    mission = [Waypoint(0.0, 0.0, 0.0, 10.0), Waypoint(200.0, 100.0, 0.0, 10.0)]
+    env = auvopt.Environment(zones=(Box(50.0, 1.0, 4.0),))
+    traj = auvopt.plan(remus, mission, environment=env)
+    assert verify(remus, traj, mission, environment=env).passed
+    with pytest.raises(auvopt.InvalidInput, match=r"zones\[0\] must be a Zone"):
+        auvopt.Environment(zones=("box",))  # type: ignore[arg-type]

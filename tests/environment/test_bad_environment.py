@@ -231,9 +231,11 @@ def _zone_rows() -> list[Row]:
             ("--avoid '/nonexistent/zones.toml'", "no such file"),
             (*av, "/nonexistent/zones.toml")),
         Row("zones-one-zone", lambda: Environment(zones=Sphere(1.0, 2.0, 3.0, 1.0)),
-            InvalidInput, ("Environment.zones", "sequence of Cylinder/Sphere", "got Sphere(")),
+            InvalidInput, ("Environment.zones", "sequence of zones (Cylinder, Sphere or another "
+                           "Zone)", "got Sphere(")),
         Row("zones-not-a-zone", lambda: Environment(zones=[1]), InvalidInput,
-            ("Environment.zones[0]", "Cylinder or Sphere", "got 1")),
+            ("Environment.zones[0]", "must be a Zone (a Cylinder, a Sphere or a subclass)",
+             "got 1")),
     ]
 
 
