@@ -52,8 +52,8 @@ class Environment(Keyed):
     min_altitude : float
         Minimum height above the seabed ``>= 0`` [m]; 0 by default.
     zones : sequence of Zone
-        No-go zones (:class:`Cylinder`, :class:`Sphere` or a user's :class:`Zone`
-        subclass; stored as a tuple); none by default.
+        No-go zones (:class:`~auvopt.Cylinder`, :class:`~auvopt.Sphere` or a user's
+        :class:`~auvopt.environment.Zone` subclass; stored as a tuple); none by default.
     constraints : sequence of Constraint
         The user's own and the library's position-and-time constraints
         (:class:`~auvopt.constraints.Constraint`, ``docs/constraints.md``): each one's
