@@ -8,7 +8,22 @@ from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["leg_label", "validate_mission"]
+__all__ = ["check_vehicle", "leg_label", "validate_mission"]
+
+
+def check_vehicle(vehicle: object) -> Vehicle:
+    """``vehicle`` if it is a :class:`~auvopt.Vehicle`.
+
+    Raises
+    ------
+    InvalidInput
+        For anything else, naming its type (a name given where the loaded vehicle is
+        expected, or the arguments in the wrong order).
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise InvalidInput(f"vehicle must be a Vehicle (auvopt.load_vehicle), got "
+                           f"{type(vehicle).__name__}")
+    return vehicle
 
 
 def leg_label(waypoints: Sequence[Waypoint], leg: int) -> str:
@@ -38,9 +53,7 @@ def validate_mission(
     InfeasibleMission
         A waypoint outside the depth envelope (``limit="max_depth"`` or ``"surface"``).
     """
-    if not isinstance(vehicle, Vehicle):
-        raise InvalidInput(f"vehicle must be a Vehicle (auvopt.load_vehicle), got "
-                           f"{type(vehicle).__name__}")
+    check_vehicle(vehicle)
     if isinstance(waypoints, (str, bytes)) or not isinstance(waypoints, Sequence):
         raise InvalidInput(
             f"waypoints must be a sequence of Waypoint, got {type(waypoints).__name__}")

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from auvopt.constraints import Constraint
 from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput, import_optional
+from auvopt.mission import check_vehicle
 from auvopt.nlp.options import PlanOptions
 from auvopt.nlp.planner import default_planner, plan
 from auvopt.nlp.sweep import SweepPoint, sweep
@@ -378,6 +379,7 @@ def tradeoff(vehicle: Vehicle, start: Waypoint, stop: Waypoint,
     >>> [f"{e:.1f}" for e in front.energies]
     ['5597.9', '1311.2', '317.7']
     """
+    check_vehicle(vehicle)
     opts = PlanOptions.from_kwargs(options)
     env = with_constraints(environment, constraints)
     parse_engine(engine, scheduler, 0)  # reject bad arguments before any solve

@@ -69,6 +69,7 @@ import numpy as np
 from auvopt.constraints import Constraint
 from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput
+from auvopt.mission import check_vehicle
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import TorpedoParams, Vehicle
 from auvopt.verify import environment as venv
@@ -107,7 +108,8 @@ __all__ = ["verify"]
 def _validate_args(mission: Sequence[Waypoint], tol: Tolerances, allowed: Sequence[float],
                    samples_per_segment: int) -> FloatArray:
     """Reject malformed arguments (not a verification failure); return the jump times."""
-    if len(mission) < 2 or not all(isinstance(w, Waypoint) for w in mission):
+    if isinstance(mission, (str, bytes)) or not isinstance(mission, Sequence) \
+            or len(mission) < 2 or not all(isinstance(w, Waypoint) for w in mission):
         raise InvalidInput("mission must be a sequence of >= 2 Waypoint objects")
     if not isinstance(tol, Tolerances):
         raise InvalidInput(f"tol must be a Tolerances, got {type(tol).__name__}")
@@ -279,6 +281,11 @@ def verify(
     >>> print(report.violations[0])  # doctest: +ELLIPSIS
     max_speed: value 2.3 vs bound 1 at t = 3.5 s (...)
     """
+    check_vehicle(vehicle)
+    if not isinstance(trajectory, Trajectory):
+        raise InvalidInput(f"trajectory must be a Trajectory (as plan or check_path return), "
+                           f"got {type(trajectory).__name__}; the order is verify(vehicle, "
+                           "trajectory, mission)")
     jumps = _validate_args(mission, tol, allowed_pitch_jumps, samples_per_segment)
     _validate_initial(initial_attitude, initial_speed)
     env = venv.active_environment(with_constraints(
