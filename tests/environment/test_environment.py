@@ -97,7 +97,8 @@ class TestCheckMission:
     ({"min_altitude": -1.0}, r"min_altitude must be >= 0, got -1"),
     ({"min_altitude": math.nan}, "min_altitude must be finite"),
     ({"zones": Sphere(0, 0, 0, 1)}, "zones must be a sequence"),
-    ({"zones": (Sphere(0, 0, 0, 1), "rock")}, r"zones\[1\] must be a Zone \(a Cylinder, a Sphere or a subclass\)"),
+    ({"zones": (Sphere(0, 0, 0, 1), "rock")},
+     r"zones\[1\] must be a Zone \(a Cylinder, a Sphere or a subclass\)"),
 ])
 def test_environment_validation(kwargs: dict[str, object], match: str) -> None:
     with pytest.raises(InvalidInput, match=match):
