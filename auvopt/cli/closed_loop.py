@@ -26,7 +26,12 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from auvopt.cli.common import EXIT_OK, PROG, parse_waypoint, say, vehicle_command
-from auvopt.cli.environment import environment_from_args, geo_frame, geo_waypoints
+from auvopt.cli.environment import (
+    add_frame_arguments,
+    environment_from_args,
+    geo_frame,
+    geo_waypoints,
+)
 from auvopt.cli.outputs import check_outputs, to_stdout, write_output
 from auvopt.cli.plan_settings import apply_mission_file, source_of, with_overrides
 from auvopt.environment import Environment
@@ -199,12 +204,7 @@ def add_closed_loop(subparsers: Subparsers) -> None:
     p.add_argument("--forecast-current", metavar="SPEC",
                    help="the forecast current every plan is made with (default still "
                         "water); same forms")
-    p.add_argument("--origin", metavar="LAT,LON",
-                   help="geographic origin of the x (east) / y (north) plane [deg], for "
-                        "NetCDF grids in degrees (default with --geo: the first waypoint)")
-    p.add_argument("--start", metavar="ISO8601",
-                   help="mission time 0 on a NetCDF time axis, e.g. 2026-03-01T06:00Z "
-                        "(default: the first time step)")
+    add_frame_arguments(p)
     p.add_argument("--replan-every", type=float, default=20.0, metavar="S",
                    help="re-plan period [s] (default 20)")
     p.add_argument("--min-horizon", type=float, default=10.0, metavar="S",

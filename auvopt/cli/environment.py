@@ -22,8 +22,8 @@ from auvopt.environment.specs import (
 from auvopt.errors import InvalidInput
 from auvopt.waypoint import Waypoint
 
-__all__ = ["add_environment_arguments", "environment_from_args", "geo_frame",
-           "geo_waypoints", "parse_origin"]
+__all__ = ["add_environment_arguments", "add_frame_arguments", "environment_from_args",
+           "geo_frame", "geo_waypoints", "parse_origin"]
 
 
 def parse_origin(text: str) -> tuple[float, float]:
@@ -80,6 +80,19 @@ def environment_from_args(args: argparse.Namespace) -> Environment | None:
     return None if env.is_calm else env
 
 
+def add_frame_arguments(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """Add ``--origin LAT,LON`` (the plane's geographic origin) and ``--start ISO8601``
+    (mission time 0 on a NetCDF time axis), which :func:`geo_frame` and
+    :func:`environment_from_args` read."""
+    parser.add_argument("--origin", metavar="LAT,LON",
+                        help="geographic origin of the x (east) / y (north) plane [deg], for "
+                             "NetCDF grids in degrees (default with --geo: the first "
+                             "waypoint)")
+    parser.add_argument("--start", metavar="ISO8601",
+                        help="mission time 0 on a NetCDF time axis, e.g. 2026-03-01T06:00Z "
+                             "(default: the first time step)")
+
+
 def add_environment_arguments(parser: argparse.ArgumentParser) -> None:
     """Add ``--current``, ``--seabed``, ``--min-altitude`` and ``--avoid`` to ``parser``.
 
@@ -99,9 +112,4 @@ def add_environment_arguments(parser: argparse.ArgumentParser) -> None:
                        help="height to keep above the seabed [m] (needs --seabed)")
     group.add_argument("--avoid", action="append", metavar="SPEC",
                        help=f"no-go zone, repeatable: {AVOID_FORMS}")
-    group.add_argument("--origin", metavar="LAT,LON",
-                       help="geographic origin of the x (east) / y (north) plane [deg], for "
-                            "NetCDF grids in degrees (default with --geo: the first waypoint)")
-    group.add_argument("--start", metavar="ISO8601",
-                       help="mission time 0 on a NetCDF time axis, e.g. 2026-03-01T06:00Z "
-                            "(default: the first time step)")
+    add_frame_arguments(group)

@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from auvopt.constraints.base import Constraint
+from auvopt.constraints.base import Constraint, circle
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
 from auvopt.waypoint import finite_number
@@ -38,9 +38,6 @@ FloatArray = NDArray[np.float64]
 
 #: ``node`` as a callable of the mission time: ``t -> (x, y, z)`` [m]
 NodeFunction = Callable[[Any], Any]
-
-#: points of the circle :meth:`AcousticRange.outline` draws (the first repeated last)
-CIRCLE_POINTS = 64
 
 #: a guess node out of range is moved to this share of the range (:meth:`AcousticRange.
 #: repair`): inside, so the alternating repairs of several ranges can meet
@@ -406,15 +403,10 @@ class AcousticRange(Constraint):
 
     def outline(self) -> list[FloatArray]:
         """A fixed node: the circle of radius ``R`` about its ``(x, y)`` (the footprint at
-        its depth; ``CIRCLE_POINTS`` (64) points, the first repeated last). A trajectory
-        node: its x-y track. A callable node: none."""
+        its depth; ``auvopt.constraints.base.circle``). A trajectory node: its x-y
+        track. A callable node: none."""
         if self._point is not None:
-            a = np.linspace(0.0, 2.0 * math.pi, CIRCLE_POINTS)
-            x, y = self._point[0], self._point[1]
-            circle = np.column_stack([x + self._max_range * np.cos(a),
-                                      y + self._max_range * np.sin(a)])
-            circle[-1] = circle[0]
-            return [circle]
+            return [circle(self._point[0], self._point[1], self._max_range)]
         if self._function is None:
             return [self._knot_points[:, :2].copy()]
         return []

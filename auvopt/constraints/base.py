@@ -31,7 +31,19 @@ from numpy.typing import ArrayLike, NDArray
 
 from auvopt.errors import InvalidInput
 
-__all__ = ["Constraint", "check_constraints", "clearance_matrix"]
+__all__ = ["CIRCLE_POINTS", "Constraint", "check_constraints", "circle", "clearance_matrix"]
+
+#: points of an outline circle (:func:`circle`; the first repeated last)
+CIRCLE_POINTS = 64
+
+
+def circle(x: float, y: float, radius: float) -> FloatArray:
+    """The closed x-y polyline of a circle [m]: :data:`CIRCLE_POINTS` points, the first
+    repeated last (an :meth:`Constraint.outline` of a range or a zone)."""
+    a = np.linspace(0.0, 2.0 * math.pi, CIRCLE_POINTS)
+    out: FloatArray = np.column_stack([x + radius * np.cos(a), y + radius * np.sin(a)])
+    out[-1] = out[0]
+    return out
 
 FloatArray = NDArray[np.float64]
 

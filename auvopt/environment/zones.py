@@ -17,7 +17,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from auvopt.constraints.base import Constraint
+from auvopt.constraints.base import Constraint, circle
 from auvopt.environment._base import Keyed, check_symbol
 from auvopt.environment._checks import (
     FloatArray,
@@ -85,13 +85,9 @@ class Zone(Keyed, Constraint):
         return self.symbolic_clearance(p)
 
     def outline(self) -> list[FloatArray]:
-        """The horizontal circle of radius ``radius + margin`` about ``(x, y)`` (65
-        points, closed)."""
-        a = np.linspace(0.0, 2.0 * math.pi, 65)
-        r = self.outer_radius
-        circle: FloatArray = np.column_stack([self.x + r * np.cos(a), self.y + r * np.sin(a)])
-        circle[-1] = circle[0]
-        return [circle]
+        """The horizontal circle of radius ``radius + margin`` about ``(x, y)``
+        (``auvopt.constraints.base.circle``)."""
+        return [circle(self.x, self.y, self.outer_radius)]
 
     def contains(self, points: ArrayLike) -> NDArray[np.bool_]:
         """``clearance(points) < 0``: points inside the zone grown by its margin."""

@@ -28,6 +28,8 @@ both ends (the end as the limit from inside, ``t1 - 1e-9 dt``), the mid time and
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from auvopt.trajectory import Trajectory
@@ -43,23 +45,11 @@ from auvopt.verify.core import (
     worst_per_segment,
     wrap,
 )
+from auvopt.verify.motion import path_angle
 
-__all__ = ["check_course", "course_samples", "knot_values"]
+__all__ = ["check_course", "course_samples"]
 
 _INSIDE = 1e-9  # an end sample sits this fraction of the segment inside it
-
-
-def knot_values(knots: FloatArray, column: int, t: FloatArray) -> FloatArray:
-    """Column ``column`` of the piecewise-linear attitude through ``knots`` at times
-    ``t``, unwrapped as stored; at a repeated knot time the later value holds."""
-    kt, v = knots[:, 0], knots[:, column]
-    if len(kt) == 1:
-        return np.full(t.shape, v[0])
-    i = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, len(kt) - 2)
-    span = kt[i + 1] - kt[i]
-    frac = np.clip(np.divide(t - kt[i], span, out=np.ones_like(t), where=span > 0), 0.0, 1.0)
-    out: FloatArray = v[i] + (v[i + 1] - v[i]) * frac
-    return out
 
 
 def course_samples(seg: Segments, knot_t: FloatArray, n: int) -> tuple[FloatArray, IntArray]:
@@ -95,27 +85,34 @@ def _references(direction: FloatArray, moves: BoolArray, at_mid: FloatArray,
     return out
 
 
-def _check_angle(name: str, what: str, seg: Segments, knots: FloatArray, column: int,
-                 direction: FloatArray, moves: BoolArray, wrapped: bool, tol: Tolerances,
-                 samples: tuple[FloatArray, IntArray]) -> list[Violation]:
+@dataclass(frozen=True)
+class _Angles:
+    """One angle of the reported attitude (unwrapped) at the start, at every segment's
+    mid time and at the samples ``t`` (segment ``seg`` each)."""
+
+    start: float
+    at_mid: FloatArray
+    t: FloatArray
+    seg: IntArray
+    value: FloatArray
+
+
+def _check_angle(name: str, what: str, seg: Segments, angle: _Angles, direction: FloatArray,
+                 moves: BoolArray, wrapped: bool, tol: Tolerances) -> list[Violation]:
     """One angle (yaw or pitch) against the references of each moving segment; offsets
     are taken from the segment's own reference (the short way round for a yaw)."""
-    at_mid = knot_values(knots, column, seg.mid)
-    ref = _references(direction, moves, at_mid, wrapped)
+    ref = _references(direction, moves, angle.at_mid, wrapped)
     prev, nxt = _neighbours(seg)
-    start = knot_values(knots, column, seg.t0[:1])[0]
 
     def offset(other: FloatArray) -> FloatArray:
         d = other - ref
         return wrap(d) if wrapped else d
 
-    to_prev = offset(np.where(prev >= 0, ref[np.maximum(prev, 0)], start))
+    to_prev = offset(np.where(prev >= 0, ref[np.maximum(prev, 0)], angle.start))
     # past the last segment the path is taken to go on turning as it turned into it
     to_next = np.where(nxt >= 0, offset(ref[np.maximum(nxt, 0)]), -to_prev)
-    t, i = samples
-    use = moves[i]
-    t, i = t[use], i[use]
-    value = knot_values(knots, column, t)
+    use = moves[angle.seg]
+    t, i, value = angle.t[use], angle.seg[use], angle.value[use]
     other = np.where(t <= seg.mid[i], to_prev[i], to_next[i])
     rel = value - ref[i]
     lo, hi = ref[i] + np.minimum(other, 0.0), ref[i] + np.maximum(other, 0.0)
@@ -139,13 +136,18 @@ def check_course(vehicle: Vehicle, traj: Trajectory, seg: Segments, tol: Toleran
     is water-relative in a current."""
     if len(seg.dt) == 0 or not np.any(seg.timed):
         return []
-    knots = np.asarray(traj.attitude_knots, dtype=float)
-    samples = course_samples(seg, knots[:, 0], samples_per_segment)
+    t, which = course_samples(seg, np.asarray(traj.attitude_knots, dtype=float)[:, 0],
+                              samples_per_segment)
+    # the attitude once at every time the check needs (unwrapped, later value at a jump)
+    at = traj.attitude(np.concatenate([seg.t0[:1], seg.mid, t]), wrap=False)
+    n = len(seg.mid)
+
+    def angle(column: int) -> _Angles:
+        return _Angles(float(at[0, column]), at[1:n + 1, column], t, which, at[n + 1:, column])
+
     course = np.arctan2(seg.vel[:, 1], seg.vel[:, 0])
-    out = _check_angle("yaw_course", "yaw", seg, knots, 1, course, seg.moving_h, True, tol,
-                       samples)
+    out = _check_angle("yaw_course", "yaw", seg, angle(0), course, seg.moving_h, True, tol)
     if not isinstance(vehicle.model, HoverParams):
-        gamma = np.arctan2(seg.vel[:, 2], np.hypot(seg.vel[:, 0], seg.vel[:, 1]))
-        out += _check_angle("pitch_course", "pitch", seg, knots, 2, gamma, seg.moving, False,
-                            tol, samples)
+        out += _check_angle("pitch_course", "pitch", seg, angle(1), path_angle(seg),
+                            seg.moving, False, tol)
     return out

@@ -29,6 +29,7 @@ __all__ = [
     "check_motion",
     "check_turn_radius",
     "glider_buoyancy",
+    "path_angle",
     "steady_glide_buoyancy",
 ]
 
@@ -109,7 +110,7 @@ def _check_heading(seg: Segments, att: FloatArray, tol: Tolerances) -> list[Viol
                            f"({seg.where(i)})")
 
 
-def _path_angle(seg: Segments) -> FloatArray:
+def path_angle(seg: Segments) -> FloatArray:
     """Flight-path angle ``atan2(vz, v_h)`` [rad], positive descending."""
     out: FloatArray = np.arctan2(seg.vel[:, 2], seg.speed_h)
     return out
@@ -117,7 +118,7 @@ def _path_angle(seg: Segments) -> FloatArray:
 
 def _check_pitch_align(seg: Segments, att: FloatArray, tol: Tolerances) -> list[Violation]:
     """Moving segments: ``|theta(t_mid) - atan2(vz, v_h)| <= heading_align``."""
-    gamma = _path_angle(seg)
+    gamma = path_angle(seg)
     err = np.abs(att[:, 1] - gamma)
     return flag("pitch_align", seg.moving & (err > tol.heading_align), err,
                 tol.heading_align, seg.mid,
@@ -148,7 +149,7 @@ def _check_torpedo(vehicle: Vehicle, model: TorpedoParams, seg: Segments,
     if model.min_speed > 0.0:
         slow = seg.timed & (seg.dist < model.min_speed * seg.dt * (1 - tol.speed_rtol) - seg.eps)
         out += flag("min_speed", slow, seg.speed, model.min_speed, seg.t0, seg.where)
-    gamma = np.abs(_path_angle(seg))
+    gamma = np.abs(path_angle(seg))
     out += flag("max_pitch", seg.moving & (gamma > model.max_pitch + tol.angle), gamma,
                 model.max_pitch, seg.t0, lambda i: f"path angle, {seg.where(i)}")
     if att is not None:
@@ -162,7 +163,7 @@ def glider_buoyancy(model: GliderParams, seg: Segments, tol: Tolerances
     buoy = np.zeros(len(seg.dt))
     stalled = np.zeros(len(seg.dt), dtype=bool)
     m = seg.moving
-    buoy[m], stalled[m] = steady_glide_buoyancy(model, seg.speed[m], _path_angle(seg)[m],
+    buoy[m], stalled[m] = steady_glide_buoyancy(model, seg.speed[m], path_angle(seg)[m],
                                                 rtol=tol.buoyancy_rtol)
     return buoy, stalled
 
@@ -173,7 +174,7 @@ def _check_glider(vehicle: Vehicle, model: GliderParams, seg: Segments,
     ``|B| <= max_buoyancy``, attitude aligned. A hold (``V = 0``) is an in-place manoeuvre.
     """
     out = _speed_max("max_speed", seg, seg.dist, seg.speed, vehicle.max_speed, tol)
-    theta = np.abs(_path_angle(seg))
+    theta = np.abs(path_angle(seg))
     where = seg.where
     out += flag("min_pitch", seg.moving & (theta < model.min_pitch - tol.angle), theta,
                 model.min_pitch, seg.t0, lambda i: f"glide angle too shallow, {where(i)}")
