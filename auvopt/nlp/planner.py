@@ -164,7 +164,7 @@ class Planner:
         relaxed, spent = plan_relaxed(
             lambda free, wall: self.plan(vehicle, waypoints, obj, free,
                                          **{**options, "max_wall_time": wall}),
-            vehicle, waypoints, env, opts)
+            vehicle, waypoints, env, opts, free_last=obj is not Objective.ENERGY)
         if relaxed is not None:
             return relaxed
         deadline = time.monotonic() + opts.max_wall_time - spent

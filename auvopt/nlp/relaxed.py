@@ -44,17 +44,20 @@ RelaxedSolve = Callable[[Environment | None, float], Trajectory]
 
 
 def plan_relaxed(solve: RelaxedSolve, vehicle: Vehicle, waypoints: Sequence[Waypoint],
-                 env: Environment | None, opts: PlanOptions
+                 env: Environment | None, opts: PlanOptions, *, free_last: bool = False
                  ) -> tuple[Trajectory | None, float]:
     """The relaxed plan if it verifies in ``env`` (else None), and the wall time spent.
 
     ``solve(environment, wall_time)`` is the caller's own solve of the mission (it is not
-    called when ``env`` has none of the seabed, zones or constraints)."""
+    called when ``env`` has none of the seabed, zones or constraints). ``free_last``: the
+    objective leaves the last arrival free (time, weighted), so the result is checked
+    against the mission with that time left out, as the full solve's is."""
     if env is None or (env.seabed is None and not env.zones and not env.constraints):
         return None, 0.0
     # the waypoints against the full environment first (a waypoint on land is refused
     # before any solve); prepare() checks the relaxed one again
-    env.check_mission(validate_mission(vehicle, waypoints, require_times=False))
+    mission = validate_mission(vehicle, waypoints, require_times=False)
+    env.check_mission(mission)
     start = time.monotonic()
     free = Environment(current=env.current) if env.current is not None else None
     try:
@@ -66,7 +69,9 @@ def plan_relaxed(solve: RelaxedSolve, vehicle: Vehicle, waypoints: Sequence[Wayp
     spent = time.monotonic() - start
     if out.status not in (Status.OPTIMAL, Status.ACCEPTABLE):
         return None, spent
-    report = verify(vehicle, out, list(waypoints), environment=env,
+    if free_last:
+        mission = [*mission[:-1], mission[-1].at(None)]
+    report = verify(vehicle, out, mission, environment=env,
                     samples_per_segment=opts.clearance_samples)
     if not report.passed:
         return None, spent

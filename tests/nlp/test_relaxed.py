@@ -38,3 +38,18 @@ def test_a_seabed_that_binds_is_solved_with_its_rows(remus: auvopt.Vehicle) -> N
     assert str(traj.status) == "optimal"
     assert traj.energy > 45.0 * 200.0**3 / 200.0**2 * 1.001
     assert verify(remus, traj, REMUS_LEG, environment=env).passed
+
+
+@pytest.mark.parametrize("objective", ["time", "weighted"])
+def test_a_free_last_arrival_keeps_the_relaxed_result(remus: auvopt.Vehicle,
+                                                      objective: str) -> None:
+    """The time and weighted objectives leave the last arrival free: the relaxed plan
+    arrives at another time than the given one and is checked as the full solve is (that time left
+    out), so an area that does not bind keeps it."""
+    area = auvopt.OperatingArea([(-50, -50), (250, -50), (250, 50), (-50, 50)],
+                                max_depth=80.0)
+    traj = auvopt.plan(remus, REMUS_LEG, objective, constraints=[area], time_price=50.0)
+    assert RELAXED_NOTE in traj.message
+    assert abs(traj.duration - float(REMUS_LEG[-1].t)) > 1.0
+    free = [REMUS_LEG[0], REMUS_LEG[1].at(None)]
+    assert verify(remus, traj, free, constraints=[area]).passed
