@@ -22,7 +22,7 @@ derivative splines.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
@@ -30,12 +30,10 @@ from numpy.typing import NDArray
 
 from auvopt.environment import CurrentField
 
-if TYPE_CHECKING:
-    from auvopt.nlp.transcription import Transcription
-
 FloatArray = NDArray[np.float64]
 
-__all__ = ["current_function", "spline_derivatives", "taylor_size"]
+__all__ = ["LinearisedNLP", "SplineDerivatives", "current_function", "spline_derivatives",
+           "taylor_size"]
 
 
 def _nz(current: CurrentField) -> int:
@@ -124,51 +122,83 @@ def current_function(current: CurrentField | None, coeffs: ca.SX | None
     return lambda q, t: c0 + ca.mtimes(j0, ca.vertcat(q, t)[:nz] - z0)
 
 
-def spline_derivatives(tr: Transcription, current: CurrentField) -> dict[str, ca.Function]:
-    """``nlpsol`` options ``jac_g`` and ``hess_lag`` of ``tr`` (see module docstring)."""
-    w, p, g, f = tr.nlp["x"], tr.nlp["p"], tr.nlp["g"], tr.nlp["f"]
-    n, nz, nt = tr.structure.n_intervals, _nz(current), taylor_size(current)
-    step = tr.step_function(linearised=True)
+@dataclass(frozen=True)
+class LinearisedNLP:
+    """What :func:`spline_derivatives` needs of an NLP, and nothing else.
+
+    Attributes
+    ----------
+    w, p : casadi.SX
+        The variables and parameters.
+    f, g : casadi.SX
+        The objective and the constraints, with the current from the field itself.
+    midpoints : sequence of casadi.SX
+        ``z_k = (m_k, t_k)``: interval ``k``'s chord midpoint [m] and mid time [s] as
+        expressions of ``w, p``, shape (4, 1) each.
+    g_linearised : callable
+        ``coeffs -> g``: the same constraints with interval ``k``'s current from its Taylor
+        data ``coeffs[k nt:(k + 1) nt]`` (``nt`` = :func:`taylor_size`).
+    current_rows : ndarray of int
+        The rows of ``g`` holding the equalities ``c_k - c(z_k) = 0``, interval by
+        interval, three each.
+    """
+
+    w: ca.SX
+    p: ca.SX
+    f: ca.SX
+    g: ca.SX
+    midpoints: Sequence[ca.SX]
+    g_linearised: Callable[[ca.SX], ca.SX]
+    current_rows: NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class SplineDerivatives:
+    """``nlpsol``'s ``jac_g`` and ``hess_lag`` options, and the Python callbacks inside
+    them: CasADi holds no reference to a Python callback, so the caller keeps these."""
+
+    functions: dict[str, ca.Function]
+    callbacks: tuple[ca.Callback, ...]
+
+
+def spline_derivatives(nlp: LinearisedNLP, current: CurrentField) -> SplineDerivatives:
+    """``nlpsol`` options ``jac_g`` and ``hess_lag`` of ``nlp`` (see module docstring)."""
+    w, p, g, f = nlp.w, nlp.p, nlp.g, nlp.f
+    n, nz, nt = len(nlp.midpoints), _nz(current), taylor_size(current)
+    n_w, n_p = w.numel(), p.numel()
     coeffs = ca.SX.sym("coeffs", nt * n)
     lam_f, lam_g = ca.SX.sym("lam_f"), ca.SX.sym("lam_g", g.numel())
-    z = [tr.midpoint(tr.kinematics(w[tr.x_slice(k)], w[tr.u_slice(k)], p))[:nz]
-         for k in range(n)]
+    z = [mid[:nz] for mid in nlp.midpoints]
     mids = ca.Function("current_midpoints", [w, p], [ca.horzcat(*z)])
     memo = _JetMemo(current)  # numpy derivatives of the spline, all intervals at once
     jets = (_Jet("current_taylor_all", memo, nz, n, False),
             _Jet("current_hessian_all", memo, nz, n, True))
-    tr.callbacks.extend(jets)  # CasADi keeps no reference to a Python callback
-    rows = np.concatenate([
-        np.arange(tr.current_rows(k).start, tr.current_rows(k).stop) for k in range(n)])
-    wm0, pm0, lgm0 = ca.MX.sym("x", tr.n_w), ca.MX.sym("p", tr.n_params), ca.MX.sym(
-        "lam_g", g.numel())
+    rows = nlp.current_rows
+    wm0, pm0, lgm0 = ca.MX.sym("x", n_w), ca.MX.sym("p", n_p), ca.MX.sym("lam_g", g.numel())
     zm = mids(wm0, pm0)
     of_w = ca.Function("current_coeffs", [wm0, pm0], [ca.vec(jets[0](zm))])
     curv = ca.Function("current_curvature", [wm0, pm0, lgm0], [ca.vec(
         jets[1](zm, ca.reshape(-lgm0[rows.tolist()], 3, n)))])
-    g_lin: list[ca.SX] = []
     hq = ca.SX.sym("curvature", nz * nz * n)
     quad = ca.SX(0)
     for k in range(n):
-        ck = coeffs[nt * k:nt * (k + 1)]
-        x_next, _, path_k, _ = step(w[tr.x_slice(k)], w[tr.u_slice(k)], p, ck)
-        g_lin += [w[tr.x_slice(k + 1)] - x_next, path_k]
-        dz = z[k] - ck[:nz]
+        dz = z[k] - coeffs[nt * k:nt * k + nz]
         quad += 0.5 * ca.bilin(ca.reshape(hq[nz * nz * k:nz * nz * (k + 1)], nz, nz), dz, dz)
-    g_l = ca.vertcat(*g_lin)
+    g_l = nlp.g_linearised(coeffs)
     jac = ca.Function("jac_spline_free", [w, p, coeffs], [ca.jacobian(g_l, w)])
     gamma = lam_f * f + ca.dot(lam_g, g_l) + quad
     hess = ca.Function("hess_spline_free", [w, p, lam_f, lam_g, coeffs, hq],
                        [ca.triu(ca.hessian(gamma, w)[0])])
     g_fun = ca.Function("g", [w, p], [g])
     # MX wrappers: the spline data once per call, then the spline-free graphs
-    wm, pm = ca.MX.sym("x", tr.n_w), ca.MX.sym("p", tr.n_params)
+    wm, pm = ca.MX.sym("x", n_w), ca.MX.sym("p", n_p)
     lfm, lgm = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
     cm = of_w(wm, pm)
-    return {
+    functions = {
         "jac_g": ca.Function("nlp_jac_g", [wm, pm], [g_fun(wm, pm), jac(wm, pm, cm)],
                              ["x", "p"], ["g", "jac_g_x"]),
         "hess_lag": ca.Function("nlp_hess_l", [wm, pm, lfm, lgm],
                                 [hess(wm, pm, lfm, lgm, cm, curv(wm, pm, lgm))],
                                 ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
     }
+    return SplineDerivatives(functions, jets)

@@ -35,7 +35,12 @@ from auvopt.environment import DepthProfileCurrent, GriddedCurrent
 from auvopt.nlp.extras import Extras, current_at, extra_path, yaw_power
 from auvopt.nlp.layout import Layout
 from auvopt.nlp.models import KindModel
-from auvopt.nlp.spline_field import current_function, spline_derivatives, taylor_size
+from auvopt.nlp.spline_field import (
+    LinearisedNLP,
+    current_function,
+    spline_derivatives,
+    taylor_size,
+)
 
 __all__ = ["Structure", "Transcription"]
 
@@ -245,7 +250,30 @@ class Transcription:
         env = self.structure.extras.environment
         if env is None or not isinstance(env.current, INTERPOLATED):
             return {}
-        return spline_derivatives(self, env.current)
+        found = spline_derivatives(self._linearised(), env.current)
+        self.callbacks.extend(found.callbacks)
+        return found.functions
+
+    def _linearised(self) -> LinearisedNLP:
+        """The NLP as :func:`~auvopt.nlp.spline_field.spline_derivatives` needs it."""
+        n, w, p = self.structure.n_intervals, self.nlp["x"], self.nlp["p"]
+        env = self.structure.extras.environment
+        nt = taylor_size(env.current) if env is not None and env.current is not None else 0
+        step = self.step_function(linearised=True)
+
+        def g_linearised(coeffs: ca.SX) -> ca.SX:
+            g: list[ca.SX] = []
+            for k in range(n):
+                x_next, _, path_k, _ = step(w[self.x_slice(k)], w[self.u_slice(k)], p,
+                                            coeffs[nt * k:nt * (k + 1)])
+                g += [w[self.x_slice(k + 1)] - x_next, path_k]
+            return ca.vertcat(*g)
+
+        mids = [self.midpoint(self.kinematics(w[self.x_slice(k)], w[self.u_slice(k)], p))
+                for k in range(n)]
+        rows = np.concatenate([np.arange(self.current_rows(k).start, self.current_rows(k).stop)
+                               for k in range(n)])
+        return LinearisedNLP(w, p, self.nlp["f"], self.nlp["g"], mids, g_linearised, rows)
 
     @cached_property
     def n_path(self) -> int:
