@@ -113,6 +113,17 @@ class Constraint:
         [s]: shape ``(n,)`` or ``(n, m)``. ``inf`` where the constraint does not apply."""
         raise NotImplementedError(f"{type(self).__name__} must define clearance(p, t)")
 
+    def rows(self, p: ca.SX, t: ca.SX) -> tuple[ca.SX, float, float]:
+        """The rows the planner adds: ``lower <= expr <= upper`` for every entry of
+        ``expr``; by default ``(symbolic(p, t), 0, inf)``.
+
+        Override it only to hand the solver an equivalent form of ``symbolic >= 0``: a
+        band ``a <= e <= b`` in one row instead of two, or the sign a solver setting was
+        tuned with (:class:`~auvopt.environment.SeabedClearance` keeps
+        ``z - (h - min_altitude) <= 0``). The verifier reads only :meth:`clearance`.
+        """
+        return self.symbolic(p, t), 0.0, math.inf
+
     def repair(self, points: FloatArray, times: FloatArray
                ) -> tuple[FloatArray, NDArray[np.bool_]] | None:
         """Optional hook: the initial guess's nodes moved to where the constraint holds.

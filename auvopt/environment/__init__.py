@@ -20,7 +20,13 @@ from auvopt.environment.environment import Environment, check_environment, with_
 from auvopt.environment.geo import GeoFrame
 from auvopt.environment.netcdf import load_current, load_current_and_land, load_seabed
 from auvopt.environment.ocean import load_ocean
-from auvopt.environment.seabed import FlatSeabed, GriddedSeabed, Seabed, Seamount
+from auvopt.environment.seabed import (
+    FlatSeabed,
+    GriddedSeabed,
+    Seabed,
+    SeabedClearance,
+    Seamount,
+)
 from auvopt.environment.zones import Cylinder, Sphere, Zone
 
 __all__ = [
@@ -35,6 +41,7 @@ __all__ = [
     "GriddedSeabed",
     "RankineVortex",
     "Seabed",
+    "SeabedClearance",
     "Seamount",
     "ShearCurrent",
     "Sphere",

@@ -14,7 +14,7 @@ from auvopt.constraints.base import Constraint, check_constraints, clearance_mat
 from auvopt.environment._base import Keyed
 from auvopt.environment._checks import FloatArray, as_points, nonnegative
 from auvopt.environment.currents import CurrentField, GriddedCurrent
-from auvopt.environment.seabed import GriddedSeabed, Seabed
+from auvopt.environment.seabed import GriddedSeabed, Seabed, SeabedClearance
 from auvopt.environment.zones import Zone
 from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.waypoint import Waypoint
@@ -90,10 +90,18 @@ class Environment(Keyed):
                 tuple(c.key for c in self.constraints))
 
     @property
+    def clearances(self) -> tuple[Constraint, ...]:
+        """Every condition on where and when the vehicle may be, each a
+        :class:`~auvopt.constraints.Constraint` with ``clearance >= 0``, in the order the
+        planner enforces them: the seabed's :class:`~auvopt.environment.SeabedClearance`
+        (``h(x, y) - min_altitude - z >= 0``), the zones, then :attr:`constraints`."""
+        bed = () if self.seabed is None else (SeabedClearance(self.seabed, self.min_altitude),)
+        return (*bed, *self.zones, *self.constraints)
+
+    @property
     def is_calm(self) -> bool:
         """True when nothing is set: no current, no seabed, no zones, no constraints."""
-        return (self.current is None and self.seabed is None and not self.zones
-                and not self.constraints)
+        return self.current is None and not self.clearances
 
     def floor(self, xy: ArrayLike) -> FloatArray:
         """Deepest allowed depth ``h(x, y) - min_altitude`` [m] at ``xy`` of shape ``(n, 2)``.

@@ -6,6 +6,7 @@ implement the same formula.
 
 from __future__ import annotations
 
+import math
 from abc import abstractmethod
 from dataclasses import dataclass, field
 from typing import Any
@@ -14,6 +15,7 @@ import casadi as ca
 import numpy as np
 from numpy.typing import ArrayLike
 
+from auvopt.constraints.base import Constraint
 from auvopt.environment._base import Keyed, check_symbol
 from auvopt.environment._bspline import GridSpline
 from auvopt.environment._checks import (
@@ -26,8 +28,9 @@ from auvopt.environment._checks import (
     nonnegative,
     positive,
 )
+from auvopt.errors import InvalidInput
 
-__all__ = ["FlatSeabed", "GriddedSeabed", "Seabed", "Seamount"]
+__all__ = ["FlatSeabed", "GriddedSeabed", "Seabed", "SeabedClearance", "Seamount"]
 
 
 class Seabed(Keyed):
@@ -177,3 +180,54 @@ class GriddedSeabed(Seabed):
 
     def _symbolic(self, x: Any, y: Any) -> Any:
         return self._spline.symbolic([x, y])
+
+
+@dataclass(frozen=True, eq=False)
+class SeabedClearance(Keyed, Constraint):
+    """Keep ``min_altitude`` above the seabed: ``g(p) = h(x, y) - min_altitude - z >= 0``
+    [m] (``z`` depth, positive down), a :class:`~auvopt.constraints.Constraint`.
+
+    An :class:`~auvopt.Environment` with a seabed holds one (its
+    :attr:`~auvopt.Environment.clearances`): the planner enforces it at the chord samples
+    like any constraint; the verifier's own ``seabed`` check tests the same inequality at
+    its dense samples (``docs/environment.md``). It does not depend on the time.
+
+    Parameters
+    ----------
+    seabed : Seabed
+        The depth ``h(x, y)`` [m].
+    min_altitude : float
+        Height to keep above it, ``>= 0`` [m].
+    """
+
+    seabed: Seabed
+    min_altitude: float = 0.0
+    name: str = "seabed"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.seabed, Seabed):
+            raise InvalidInput(f"SeabedClearance.seabed must be a Seabed, got {self.seabed!r}")
+        object.__setattr__(self, "min_altitude",
+                           nonnegative("SeabedClearance.min_altitude", self.min_altitude))
+
+    @property
+    def key(self) -> tuple[Any, ...]:
+        return ("SeabedClearance", self.seabed.key, self.min_altitude)
+
+    def symbolic(self, p: Any, t: Any) -> Any:
+        """``(h(x, y) - min_altitude) - z`` of a ``(3, 1)`` position [m]."""
+        check_symbol("p", p, 3)
+        return (self.seabed.symbolic(p[0], p[1]) - self.min_altitude) - p[2]
+
+    def rows(self, p: Any, t: Any) -> tuple[Any, float, float]:
+        """``z - (h(x, y) - min_altitude) <= 0``: the same row with the sign the planner's
+        seabed benchmarks were measured with (a flipped sign changes IPOPT's rounding,
+        and on a hard seamount mission its iteration count)."""
+        check_symbol("p", p, 3)
+        return p[2] - (self.seabed.symbolic(p[0], p[1]) - self.min_altitude), -math.inf, 0.0
+
+    def clearance(self, p: ArrayLike, t: ArrayLike | None = None) -> FloatArray:
+        """``h(x, y) - min_altitude - z`` [m] at points ``(n, 3)`` (any times)."""
+        q = as_points(p, 3)
+        out: FloatArray = self.seabed.depth(q[:, :2]) - self.min_altitude - q[:, 2]
+        return out

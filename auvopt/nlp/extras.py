@@ -20,11 +20,14 @@ Acceleration limits make the surge speed a state ``v_k`` with control ``a_k`` in
 
 Seabed, zones and constraints are enforced at the chord's points ``p + f h g`` for
 ``f = j/(n+1)``, ``j = 0..n`` (``n`` = ``clearance_samples``; ``j = 0`` is the node) and
-``f = 1/2`` (the flown attitude's knot at the chord's mid time, a verifier sample):
-``z <= floor(x, y)``, every zone's smooth clearance ``>= 0`` (which implies the exact
-clearance ``>= 0``) and every :class:`~auvopt.constraints.Constraint`'s ``symbolic(q, t)
->= 0`` at the sample's time; a constraint's ``breakpoints`` ``t_b`` are also enforced at
-``clamp(t_b, t, t + h)`` on every interval.
+``f = 1/2`` (the flown attitude's knot at the chord's mid time, a verifier sample): the
+rows of every :class:`~auvopt.constraints.Constraint` of
+:attr:`~auvopt.Environment.clearances` at the sample's time (its ``rows``, by default
+``symbolic(q, t) >= 0``): the seabed's ``z <= h(x, y) - min_altitude``, every zone's smooth
+clearance ``>= 0`` (which implies the exact clearance ``>= 0``), then the user's and the
+library's constraints; a constraint's ``breakpoints`` ``t_b`` are also enforced at
+``clamp(t_b, t, t + h)`` on every interval. Acceleration limits are not among them: they
+bound the rate of the surge speed, a state of the model, not a function of ``(p, t)``.
 The verifier samples the same fractions, so what is enforced is what is checked.
 
 In a current the objective also carries ``w_S sum_k h (r_k - r_{k-1})^2`` (the previous
@@ -112,10 +115,10 @@ class Extras:
 
     @property
     def clearance(self) -> bool:
-        """Seabed, zones or constraints to keep clear of."""
+        """Seabed, zones or constraints to keep clear of
+        (:attr:`~auvopt.Environment.clearances`)."""
         env = self.environment
-        return env is not None and (env.seabed is not None or bool(env.zones)
-                                    or bool(env.constraints))
+        return env is not None and bool(env.clearances)
 
     @property
     def fractions(self) -> list[float]:
@@ -179,32 +182,26 @@ def extra_path(extras: Extras, model: KindModel, uc: ca.SX, ux: ca.SX, xs: ca.SX
         g.append(c - mid)
         lo += [0.0] * 3
         hi += [0.0] * 3
-    if extras.clearance:
-        for f in extras.fractions:
-            q = p_abs + f * h * ground
-            if env.seabed is not None:
-                g.append(q[2] - (env.seabed.symbolic(q[0], q[1]) - env.min_altitude))
-                lo.append(-math.inf)
-                hi.append(0.0)
-            for zone in env.zones:
-                g.append(zone.symbolic_clearance(q))
-                lo.append(0.0)
-                hi.append(math.inf)
-            for con in env.constraints:
-                _append_rows(g, lo, hi, con.symbolic(q, t_abs + f * h))
-        for con in env.constraints:
-            for tb in con.breakpoints:  # also where it changes (a window's end)
-                tc = ca.fmax(t_abs, ca.fmin(float(tb), t_abs + h))
-                _append_rows(g, lo, hi, con.symbolic(p_abs + (tc - t_abs) * ground, tc))
+    clearances = env.clearances  # the seabed, the zones, the constraints
+    for f in extras.fractions if clearances else ():
+        q = p_abs + f * h * ground
+        for con in clearances:
+            _append_rows(g, lo, hi, *con.rows(q, t_abs + f * h))
+    for con in clearances:
+        for tb in con.breakpoints:  # also where it changes (a window's end)
+            tc = ca.fmax(t_abs, ca.fmin(float(tb), t_abs + h))
+            _append_rows(g, lo, hi, *con.rows(p_abs + (tc - t_abs) * ground, tc))
     return g, lo, hi
 
 
-def _append_rows(g: list[ca.SX], lo: list[float], hi: list[float], expr: Any) -> None:
-    """Add the rows of a constraint's ``symbolic`` value, each ``>= 0``."""
+def _append_rows(g: list[ca.SX], lo: list[float], hi: list[float], expr: Any,
+                 lower: float, upper: float) -> None:
+    """Add the rows ``lower <= expr <= upper`` of a constraint
+    (:meth:`~auvopt.constraints.Constraint.rows`)."""
     e = ca.vec(expr if isinstance(expr, ca.SX) else ca.SX(expr))
     g.append(e)
-    lo.extend([0.0] * e.numel())
-    hi.extend([math.inf] * e.numel())
+    lo.extend([float(lower)] * e.numel())
+    hi.extend([float(upper)] * e.numel())
 
 
 def yaw_power(extras: Extras, uc: ca.SX, k_yaw: ca.SX, model: KindModel) -> ca.SX:

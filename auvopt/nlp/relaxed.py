@@ -52,7 +52,7 @@ def plan_relaxed(solve: RelaxedSolve, vehicle: Vehicle, waypoints: Sequence[Wayp
     called when ``env`` has none of the seabed, zones or constraints). ``free_last``: the
     objective leaves the last arrival free (time, weighted), so the result is checked
     against the mission with that time left out, as the full solve's is."""
-    if env is None or (env.seabed is None and not env.zones and not env.constraints):
+    if env is None or not env.clearances:
         return None, 0.0
     # the waypoints against the full environment first (a waypoint on land is refused
     # before any solve); prepare() checks the relaxed one again
