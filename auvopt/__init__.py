@@ -129,14 +129,17 @@ __all__ = [
     "wrap_angle",
 ]
 
-#: module paths from before the role folders (CHANGELOG.md, 0.2.0) and where they live now
+#: old module paths and where they live now: paths from before the role folders and paths
+#: moved since (CHANGELOG.md, 0.2.0)
 MOVED_MODULES = {
     "auvopt.battery": "auvopt.analysis.endurance",
-    "auvopt.cli_environment": "auvopt.environment.specs",
+    "auvopt.cli_environment": "auvopt.cli.specs",
     "auvopt.cli_tradeoff": "auvopt.cli.tradeoff",
     "auvopt.drift": "auvopt.analysis.drift",
     "auvopt.energy": "auvopt.vehicle.power",
-    "auvopt.environment_files": "auvopt.environment.files",
+    "auvopt.environment.files": "auvopt.cli.spec_files",
+    "auvopt.environment.specs": "auvopt.cli.specs",
+    "auvopt.environment_files": "auvopt.cli.spec_files",
     "auvopt.execution": "auvopt.studies.engines",
     "auvopt.export": "auvopt.output.tables",
     "auvopt.frontplot": "auvopt.studies.plot",

@@ -1,6 +1,6 @@
 """The package layout (docs/architecture.md): the independent checker imports nothing of the
-planners, and the top level holds only the core modules while every sub-folder is a
-package that pyproject.toml ships.
+planners, nothing outside the command line imports it, and the top level holds only the core
+modules while every sub-folder is a package that pyproject.toml ships.
 
 The package is located with ``importlib`` (under CI that is the installed wheel, not the
 source tree); pyproject.toml is read from the repository that holds this file.
@@ -59,6 +59,28 @@ def test_the_checker_imports_nothing_of_the_planners() -> None:
             if any(name == p or name.startswith(p + ".") for p in PLANNERS):
                 bad.append(f"{path}:{line}: {name}")
     assert not bad, "auvopt.verify must not import the planners:\n" + "\n".join(bad)
+
+
+#: the modules outside ``auvopt.cli`` that may import it: ``python -m auvopt`` runs it
+CLI_ENTRY_POINTS = {"auvopt/__main__.py"}
+
+
+def test_only_the_command_line_imports_the_command_line() -> None:
+    """``auvopt.cli`` may import every part of the package, and nothing outside it (the
+    environment, the planners, the checker, the output, ...) imports ``auvopt.cli``: the
+    command line's grammar (its specs, their files) is not the library's."""
+    root = package_dir("auvopt")
+    cli = root / "cli"
+    files = sorted(p for p in root.rglob("*.py") if cli not in p.parents
+                   and p.relative_to(root.parent).as_posix() not in CLI_ENTRY_POINTS)
+    assert len(files) > 50, root
+    bad = []
+    for path in files:
+        package = ".".join(("auvopt", *path.parent.relative_to(root).parts))
+        for line, name in imported_modules(path, package):
+            if name == "auvopt.cli" or name.startswith("auvopt.cli."):
+                bad.append(f"{path}:{line}: {name}")
+    assert not bad, "only auvopt.cli may import auvopt.cli:\n" + "\n".join(bad)
 
 
 def test_top_level_modules_are_the_core_and_folders_are_listed_packages() -> None:

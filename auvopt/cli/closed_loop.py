@@ -2,7 +2,7 @@
 simulated state with the forecast (:func:`auvopt.closed_loop`, ``docs/replanning.md``).
 
 ``--current`` is the truth and ``--forecast-current`` what every plan is made with; both
-take the specs of :func:`auvopt.environment.specs.parse_current`. The mission is given as
+take the specs of :func:`auvopt.cli.specs.parse_current`. The mission is given as
 ``auvopt plan`` takes it, with the same helpers: ``-w`` waypoints (``--geo``: as
 ``T,LAT,LON,DEPTH`` about ``--origin``, default the first waypoint) or ``--mission FILE``
 (:func:`auvopt.cli.plan_settings.apply_mission_file`). A mission file's settings apply
@@ -34,9 +34,9 @@ from auvopt.cli.environment import (
 )
 from auvopt.cli.outputs import check_outputs, to_stdout, write_output
 from auvopt.cli.plan_settings import apply_mission_file, source_of, with_overrides
+from auvopt.cli.specs import CURRENT_FORMS
 from auvopt.environment import Environment
 from auvopt.environment.geo import GeoFrame
-from auvopt.environment.specs import CURRENT_FORMS
 from auvopt.errors import InvalidInput
 from auvopt.nlp.options import SOLVERS
 from auvopt.trajectory import Status, Trajectory

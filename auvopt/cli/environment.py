@@ -2,7 +2,7 @@
 ``--seabed``, ``--min-altitude``, ``--avoid``, and for ocean-model data ``--origin`` and
 ``--start`` (``docs/ocean_data.md``).
 
-Flags only: the specs are parsed by :mod:`auvopt.environment.specs` (every form and
+Flags only: the specs are parsed by :mod:`auvopt.cli.specs` (every form and
 file layout in ``docs/environment_files.md``).
 """
 
@@ -11,14 +11,14 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from auvopt.environment import Environment, with_constraints
-from auvopt.environment.geo import GeoFrame
-from auvopt.environment.specs import (
+from auvopt.cli.specs import (
     AVOID_FORMS,
     CURRENT_FORMS,
     SEABED_FORMS,
     build_environment,
 )
+from auvopt.environment import Environment, with_constraints
+from auvopt.environment.geo import GeoFrame
 from auvopt.errors import InvalidInput
 from auvopt.waypoint import Waypoint
 
@@ -70,7 +70,7 @@ def environment_from_args(args: argparse.Namespace) -> Environment | None:
     Raises
     ------
     InvalidInput
-        A bad spec (see :func:`~auvopt.environment.specs.build_environment`).
+        A bad spec (see :func:`~auvopt.cli.specs.build_environment`).
     """
     frame = geo_frame(args)
     origin = None if frame is None else (frame.lat0, frame.lon0)

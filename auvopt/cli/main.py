@@ -11,7 +11,7 @@ in :data:`_COMMANDS` that registers its flags and sets its handler with
     waypoints of a ``--mission`` file (:mod:`auvopt.cli.mission_file`), as a table,
     JSON or CSV, optionally also written to files and plotted; ``--current``,
     ``--seabed``, ``--min-altitude`` and ``--avoid`` set the environment
-    (:mod:`auvopt.environment.specs`).
+    (:mod:`auvopt.cli.specs`).
 ``paper``
     The scenario of Franchi et al. (WNS3 2018): baseline vs optimised for every vehicle;
     with ``--current`` also the drift table of :mod:`auvopt.scenarios.paper_current`.

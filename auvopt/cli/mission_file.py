@@ -42,10 +42,10 @@ from pathlib import Path
 from typing import Any
 
 from auvopt.cli.constraint_tables import read_constraints
+from auvopt.cli.specs import build_environment
 from auvopt.constraints import Constraint
 from auvopt.environment import Environment, with_constraints
 from auvopt.environment.geo import GeoFrame
-from auvopt.environment.specs import build_environment
 from auvopt.errors import InvalidInput, MissingDependency
 from auvopt.nlp.options import SOLVERS, Objective
 from auvopt.waypoint import Waypoint
@@ -107,7 +107,7 @@ class MissionFile:
     constraints: tuple[Constraint, ...] = ()
 
     def environment(self) -> Environment:
-        """The environment of the specs (:func:`auvopt.environment.specs.build_environment`)
+        """The environment of the specs (:func:`auvopt.cli.specs.build_environment`)
         with the file's constraints; calm when the file gives none."""
         env = build_environment(self.current, self.seabed, self.min_altitude, self.avoid,
                                 origin=self.origin, start=self.start)

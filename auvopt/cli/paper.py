@@ -6,7 +6,7 @@ import argparse
 from typing import TYPE_CHECKING
 
 from auvopt.cli.common import EXIT_OK, say
-from auvopt.environment.specs import CURRENT_FORMS, parse_current
+from auvopt.cli.specs import CURRENT_FORMS, parse_current
 from auvopt.nlp.options import SOLVERS
 from auvopt.output.plot import require_matplotlib
 from auvopt.scenarios.paper import run_paper

@@ -35,13 +35,14 @@ from auvopt.cli.plan_settings import (
     with_overrides,
 )
 from auvopt.environment import CurrentField, Environment
+from auvopt.environment.describe import describe_environment
 from auvopt.environment.geo import GeoFrame
-from auvopt.environment.specs import describe_environment
 from auvopt.errors import AuvoptError, InvalidInput, one_line
 from auvopt.nlp.options import SOLVERS, Objective
 from auvopt.nlp.planner import plan
 from auvopt.output.files import to_csv, to_json
 from auvopt.output.formats import FORMATS, MAP_FORMATS, check_format, export
+from auvopt.output.geo import geo_track
 from auvopt.output.ns3 import format_waypoints
 from auvopt.output.plot import figure_path, require_matplotlib
 from auvopt.output.tables import format_rows, trajectory_rows
@@ -192,7 +193,7 @@ def _check_exports(args: argparse.Namespace) -> list[tuple[str, str]]:
 def _geo_note(frame: GeoFrame, traj: Trajectory) -> str:
     """The plan's waypoints in latitude and longitude."""
     rows = [f"  t={t:.6g} s  lat={lat:.6f}  lon={lon:.6f}  depth={z:.6g} m"
-            for t, lat, lon, z in frame.track(traj)]
+            for t, lat, lon, z in geo_track(frame, traj)]
     return (f"geographic waypoints (x east, y north of {frame.lat0:g}, {frame.lon0:g}):\n"
             + "\n".join(rows))
 

@@ -1,7 +1,7 @@
 """``auvopt tradeoff``: the energy-vs-arrival-time front of one leg from the shell.
 
 The environment flags ``--current``, ``--seabed``, ``--min-altitude`` and ``--avoid``
-(:mod:`auvopt.environment.specs`) plan every point of the front in that environment.
+(:mod:`auvopt.cli.specs`) plan every point of the front in that environment.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 from auvopt.cli.common import EXIT_OK, PROG, say, vehicle_command
 from auvopt.cli.environment import add_environment_arguments, environment_from_args
 from auvopt.cli.outputs import check_outputs, to_stdout, write_output
-from auvopt.environment.specs import describe_environment
+from auvopt.environment.describe import describe_environment
 from auvopt.errors import InvalidInput
 from auvopt.nlp.options import SOLVERS
 from auvopt.vehicle.files import load_vehicle

@@ -11,6 +11,7 @@ distance ``r`` from the origin (``R`` the Earth's radius), 1e-5 at 50 km.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -122,10 +123,18 @@ class GeoFrame:
 
     def track(self, traj: Trajectory) -> FloatArray:
         """The trajectory's waypoints (its knots) as rows ``(t, lat, lon, depth)``
-        [s, deg, deg, m]."""
-        pts = np.array([(w.t, w.x, w.y, w.z) for w in traj.waypoints], dtype=np.float64)
-        lat, lon = self.to_geo(pts[:, 1], pts[:, 2])
-        return np.column_stack([pts[:, 0], lat, lon, pts[:, 3]])
+        [s, deg, deg, m].
+
+        .. deprecated:: 0.2.0
+            Use :func:`auvopt.output.geo.geo_track` ``(frame, traj)``: turning a
+            trajectory into a track is the output's work. This method warns and calls it.
+        """
+        warnings.warn("GeoFrame.track is deprecated: use "
+                      "auvopt.output.geo.geo_track(frame, traj)", DeprecationWarning,
+                      stacklevel=2)
+        from auvopt.output.geo import geo_track  # the output's work: imported when used
+
+        return geo_track(self, traj)
 
     def geodesic_distance(self, lat: ArrayLike, lon: ArrayLike, lat2: ArrayLike,
                           lon2: ArrayLike) -> FloatArray:

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from auvopt.environment import Environment
-from auvopt.environment.specs import describe_environment
+from auvopt.environment.describe import describe_environment
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import GridData, SolverStats, Status, Trajectory
 from auvopt.vehicle import Vehicle

@@ -22,6 +22,7 @@ from auvopt.environment import Environment
 from auvopt.environment.geo import GeoFrame
 from auvopt.errors import InvalidInput
 from auvopt.output.document import from_document, number, to_document
+from auvopt.output.geo import geo_track
 from auvopt.output.tables import UNITS, motion_rows, trajectory_rows
 from auvopt.trajectory import Trajectory
 from auvopt.vehicle import Vehicle
@@ -60,7 +61,7 @@ def _with_geo(doc: dict[str, Any], rows: list[dict[str, Any]], traj: Trajectory,
         return rows
     doc["origin"] = {"lat": origin.lat0, "lon": origin.lon0,
                      "projection": "azimuthal equidistant, WGS 84 (docs/ocean_data.md)"}
-    track = origin.track(traj)
+    track = geo_track(origin, traj)
     doc["geo_waypoints"] = [[number(float(v)) for v in row] for row in track]
     out = []
     for row, (_, lat, lon, _) in zip(rows, track):

@@ -36,6 +36,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from auvopt.output.geo import geo_track
 from auvopt.scenarios import ocean
 from auvopt.verify import verify
 
@@ -83,7 +84,7 @@ def draw(env: auvopt.Environment, frame: auvopt.GeoFrame,
     ax.quiver(qlon.ravel()[wet], qlat.ravel()[wet], c[wet, 0], c[wet, 1], color="tab:blue",
               scale=8, width=0.003, label="surface current at the start")
     for traj, colour in zip(trajs.values(), ("tab:red", "tab:green")):
-        track = frame.track(traj)
+        track = geo_track(frame, traj)
         ax.plot(track[:, 2], track[:, 1], color=colour, lw=2, label=f"{traj.vehicle} plan")
         ax.plot(track[[0, -1], 2], track[[0, -1], 1], "o", color=colour)
     ax.set_xlabel("longitude [deg E]")

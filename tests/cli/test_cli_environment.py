@@ -1,5 +1,5 @@
 """``auvopt plan`` and ``auvopt tradeoff`` with the environment flags, end to end through
-``main`` (the flags' parsers are tested in ``tests/environment/test_specs.py``).
+``main`` (the flags' parsers are tested in ``tests/cli/test_specs.py``).
 
 Uniform current references: a plan made for still water and flown blind through a
 uniform current ``c`` ends ``|c| T`` away from its target (``T`` the mission's duration).

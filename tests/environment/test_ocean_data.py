@@ -21,6 +21,7 @@ from auvopt.environment import (
     load_seabed,
 )
 from auvopt.environment.netcdf import LAND_HEIGHT
+from auvopt.output.geo import geo_track
 from auvopt.scenarios import ocean
 from auvopt.verify import verify
 
@@ -212,7 +213,7 @@ def test_remus_mission_in_lat_lon_is_planned_and_verified(files: dict[str, Path]
     traj = auvopt.plan(remus, wps, environment=env, grid=30)
     assert str(traj.status) in ("optimal", "acceptable")
     assert verify(remus, traj, wps, environment=env).passed
-    track = FRAME.track(traj)
+    track = geo_track(FRAME, traj)
     assert track[-1, 1:3] == pytest.approx([43.41, 7.315], abs=1e-9)
 
 

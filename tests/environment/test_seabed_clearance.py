@@ -93,7 +93,7 @@ def test_a_seabed_clearance_given_as_a_constraint_is_checked_by_name() -> None:
 
 
 def test_bad_arguments_and_keys() -> None:
-    with pytest.raises(InvalidInput, match="SeabedClearance.seabed"):
+    with pytest.raises(InvalidInput, match=r"SeabedClearance\.seabed"):
         SeabedClearance("deep")  # type: ignore[arg-type]
     with pytest.raises(InvalidInput, match="min_altitude"):
         SeabedClearance(MOUNT, -1.0)

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from auvopt import InvalidInput, load_ocean
+from auvopt.cli.specs import parse_current
 from auvopt.environment import load_current, load_current_and_land, load_seabed
 from auvopt.environment.netcdf import HDF5_SIGNATURE, is_netcdf
-from auvopt.environment.specs import parse_current
 from tests.cli.test_cli import assert_one_error_line, run
 
 xr = pytest.importorskip("xarray")

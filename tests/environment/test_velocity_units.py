@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from auvopt import InvalidInput
+from auvopt.cli.specs import parse_current
 from auvopt.environment import GeoFrame, load_current, load_current_and_land, load_ocean
 from auvopt.environment.cf import KNOT, speed_factor
-from auvopt.environment.specs import parse_current
 from auvopt.scenarios import ocean
 
 xr = pytest.importorskip("xarray")

@@ -15,7 +15,7 @@ import pytest
 
 import auvopt
 from auvopt import Environment, InvalidInput, Trajectory, UniformCurrent, Waypoint
-from auvopt.environment.specs import describe_environment
+from auvopt.environment.describe import describe_environment
 from auvopt.output import tables
 from auvopt.output.files import column_name, from_csv, to_csv
 

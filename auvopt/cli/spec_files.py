@@ -1,7 +1,7 @@
 """Environment inputs from files: ``.npz`` grids, ``.csv`` profiles, NetCDF and TOML zones.
 
 The readers behind the file forms of the ``--current``, ``--seabed`` and ``--avoid``
-specs (:mod:`auvopt.environment.specs`; every layout in ``docs/environment_files.md``),
+specs (:mod:`auvopt.cli.specs`; every layout in ``docs/environment_files.md``),
 usable without :mod:`argparse`:
 
 :func:`read_current_npz`, :func:`read_seabed_npz`

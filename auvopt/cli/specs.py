@@ -21,9 +21,13 @@ One parser per spec kind, each returning the environment object it describes, an
     ``sphere:x=..,y=..,z=..,radius=..[,margin=..][,name=..]`` or a ``FILE.toml`` of
     ``[[zone]]`` tables with ``kind = "cylinder"`` or ``"sphere"`` and the same keys.
 
-The file forms are read by :mod:`auvopt.environment.files`. Every bad spec raises
+The file forms are read by :mod:`auvopt.cli.spec_files`. Every bad spec raises
 :class:`~auvopt.errors.InvalidInput` with one message naming the flag, the offending text
 and what is expected. Coordinates ``x, y`` [m], ``z`` depth [m] positive down.
+
+The parsers need no :mod:`argparse`: they take the spec text. The one line the commands
+print about an environment, :func:`~auvopt.environment.describe.describe_environment`, is
+the environment's own (:mod:`auvopt.environment.describe`); it is importable from here too.
 """
 
 from __future__ import annotations
@@ -31,23 +35,8 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from typing import Any
 
-from auvopt.environment import (
-    CurrentField,
-    Cylinder,
-    DepthProfileCurrent,
-    Environment,
-    FlatSeabed,
-    GriddedCurrent,
-    GriddedSeabed,
-    Seabed,
-    Seamount,
-    Sphere,
-    UniformCurrent,
-    Zone,
-)
-from auvopt.environment.files import (
+from auvopt.cli.spec_files import (
     ZONE_KEYS,
     existing_file,
     finite_float,
@@ -62,6 +51,18 @@ from auvopt.environment.files import (
     read_toml_zones,
     zone_from_fields,
 )
+from auvopt.environment import (
+    CurrentField,
+    Cylinder,
+    Environment,
+    FlatSeabed,
+    GriddedSeabed,
+    Seabed,
+    Seamount,
+    Sphere,
+    UniformCurrent,
+)
+from auvopt.environment.describe import describe_environment
 from auvopt.environment.ocean import with_land
 from auvopt.errors import InvalidInput
 
@@ -357,79 +358,3 @@ def _current_and_land(spec: str | None, origin: tuple[float, float] | None,
     if nc is None:
         return parse_current(spec, origin=origin, start=start), None
     return read_nc_current(nc[0], nc[1], _where("--current", spec), origin, start)
-
-
-# ----------------------------------------------------------------------------------------
-# description
-
-
-def _span(axis: Any, unit: str) -> str:
-    return f"{float(axis[0]):g}..{float(axis[-1]):g} {unit}"
-
-
-def _describe_current(c: CurrentField) -> str:
-    if isinstance(c, UniformCurrent):
-        return f"uniform (u, v, w) = ({c.u:g}, {c.v:g}, {c.w:g}) m/s"
-    if isinstance(c, DepthProfileCurrent):
-        return f"depth profile at {c.z.size} depths (z {_span(c.z, 'm')})"
-    if isinstance(c, GriddedCurrent):
-        axes = [("x", c.x, "m"), ("y", c.y, "m"), ("z", c.z, "m")]
-        if c.t is not None:
-            axes.append(("t", c.t, "s"))
-        nodes = "x".join(str(a.size) for _, a, _ in axes)
-        spans = ", ".join(f"{n} {_span(a, u)}" for n, a, u in axes)
-        return f"gridded on {nodes} nodes ({spans})"
-    return type(c).__name__
-
-
-def _describe_seabed(s: Seabed, min_altitude: float) -> str:
-    if isinstance(s, FlatSeabed):
-        text = f"flat at {s.water_depth:g} m"
-    elif isinstance(s, Seamount):
-        text = (f"seamount on {s.water_depth:g} m, {s.height:g} m high at ({s.x0:g}, "
-                f"{s.y0:g}), radius {s.radius:g} m")
-    elif isinstance(s, GriddedSeabed):
-        text = (f"gridded on {s.x.size}x{s.y.size} nodes (depth "
-                f"{float(s.depths.min()):g}..{float(s.depths.max()):g} m)")
-    else:
-        text = type(s).__name__
-    return f"{text}, min altitude {min_altitude:g} m"
-
-
-def _describe_zone(z: Zone) -> str:
-    if isinstance(z, Sphere):
-        shape = f"sphere at ({z.x:g}, {z.y:g}, {z.z:g})"
-    elif not isinstance(z, Cylinder):
-        shape = f"{type(z).__name__} at ({z.x:g}, {z.y:g})"
-    else:
-        depths = "" if not z.bounded else (
-            f", z {'-inf' if z.z_min is None else f'{z.z_min:g}'}.."
-            f"{'inf' if z.z_max is None else f'{z.z_max:g}'} m")
-        shape = f"cylinder at ({z.x:g}, {z.y:g}){depths}"
-    name = f"{z.name!r} " if z.name else ""
-    return f"{name}{shape}, radius {z.radius:g} m + margin {z.margin:g} m"
-
-
-def describe_environment(env: Environment) -> str:
-    """One line naming what ``env`` sets: current, seabed and no-go zones.
-
-    Parameters
-    ----------
-    env : Environment
-        The environment to describe (lengths in m, velocities in m/s).
-
-    Returns
-    -------
-    str
-        For example ``"current uniform (u, v, w) = (0, 0.3, 0) m/s; seabed flat at 60 m,
-        min altitude 5 m"``; ``"calm"`` when nothing is set.
-    """
-    parts: list[str] = []
-    if env.current is not None:
-        parts.append(f"current {_describe_current(env.current)}")
-    if env.seabed is not None:
-        parts.append(f"seabed {_describe_seabed(env.seabed, env.min_altitude)}")
-    if env.zones:
-        parts.append(f"{len(env.zones)} no-go zone(s): "
-                     + ", ".join(_describe_zone(z) for z in env.zones))
-    return "; ".join(parts) or "calm"

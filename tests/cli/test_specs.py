@@ -1,4 +1,4 @@
-"""The environment flags' parsers (:mod:`auvopt.environment.specs`): every spec form of
+"""The environment flags' parsers (:mod:`auvopt.cli.specs`): every spec form of
 ``--current``, ``--seabed``, ``--min-altitude`` and ``--avoid`` and every bad-spec message
 (``auvopt plan`` and ``auvopt tradeoff`` with these flags are tested in
 ``tests/cli/test_cli_environment.py``).
@@ -14,6 +14,14 @@ from typing import Any
 import numpy as np
 import pytest
 
+from auvopt.cli.specs import (
+    build_environment,
+    describe_environment,
+    parse_avoid,
+    parse_current,
+    parse_min_altitude,
+    parse_seabed,
+)
 from auvopt.environment import (
     Cylinder,
     DepthProfileCurrent,
@@ -24,14 +32,6 @@ from auvopt.environment import (
     Seamount,
     Sphere,
     UniformCurrent,
-)
-from auvopt.environment.specs import (
-    build_environment,
-    describe_environment,
-    parse_avoid,
-    parse_current,
-    parse_min_altitude,
-    parse_seabed,
 )
 from auvopt.errors import InvalidInput
 
