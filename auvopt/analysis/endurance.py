@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 
 from auvopt.errors import InvalidInput
-from auvopt.vehicle import HoverParams, TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 
 __all__ = ["Endurance", "endurance"]
 
@@ -54,19 +54,18 @@ def endurance(vehicle: Vehicle) -> Endurance:
         For a glider (its cruise is a glide, not a ``k v^3`` law), an unlimited battery,
         or no hotel power (then ``v* = 0``: range grows without bound as speed falls).
     """
-    m = vehicle.model
-    if not isinstance(m, (HoverParams, TorpedoParams)):
+    cruise = vehicle.model.cubic_cruise()
+    if cruise is None:
         raise InvalidInput(f"{vehicle.name}: range/endurance is defined for hover and torpedo "
-                           "vehicles (cubic cruise power), not for a glider")
+                           f"vehicles (cubic cruise power), not for a {vehicle.kind.value}")
     if not math.isfinite(vehicle.battery_capacity):
         raise InvalidInput(f"{vehicle.name}: no battery capacity in the vehicle file "
                            "(battery_Wh): range and endurance are unlimited")
     if vehicle.hotel_power <= 0:
         raise InvalidInput(f"{vehicle.name}: hotel power is 0, so the range grows without "
                            "bound as the speed falls; set hotel_W in the vehicle file")
-    k = m.k_surge
+    k, v_lo = cruise
     v = (vehicle.hotel_power / (2.0 * k)) ** (1.0 / 3.0)
-    v_lo = m.min_speed if isinstance(m, TorpedoParams) else 0.0
     v = min(max(v, v_lo), vehicle.max_speed)
     power = k * v**3 + vehicle.hotel_power
     t = vehicle.battery_capacity / power

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import HoverParams, Vehicle
+from auvopt.vehicle import Vehicle
 
 __all__ = ["DeadReckoning", "dead_reckon"]
 
@@ -127,7 +127,7 @@ def dead_reckon(trajectory: Trajectory, vehicle: Vehicle,
     att = trajectory.attitude(tm)
     psi, theta = att[:, 0], att[:, 1]
     v = vel[seg]
-    if isinstance(vehicle.model, HoverParams):
+    if vehicle.model.independent_heave:  # surge along the yaw, heave on its own
         s = np.hypot(v[:, 0], v[:, 1])
         rate = np.column_stack([s * np.cos(psi), s * np.sin(psi), v[:, 2]])
     else:

@@ -24,13 +24,14 @@ from auvopt.trajectory import Status, Trajectory, make_attitude_knots
 from auvopt.vehicle import Kind, Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["check_path", "initial_heading", "leg_earliest_arrival"]
+__all__ = ["LEG_RULES", "check_path", "initial_heading", "leg_earliest_arrival"]
 
-_RULES: dict[Kind, Callable[[Vehicle, Leg], list[Primitive]]] = {
+LEG_RULES: dict[Kind, Callable[[Vehicle, Leg], list[Primitive]]] = {
     Kind.HOVER: hover_leg,
     Kind.TORPEDO: torpedo_leg,
     Kind.GLIDER: glider_leg,
 }
+"""The rule of each kind that turns a leg into holds and moves, one line per kind."""
 
 
 def initial_heading(waypoints: Sequence[Waypoint]) -> float:
@@ -74,7 +75,7 @@ def _plan_leg(vehicle: Vehicle, wps: Sequence[Waypoint], i: int, yaw: float,
     label = leg_label(wps, i)
     leg = Leg(a.position, b.position, yaw, first=(i == 0))
     try:
-        prims = _RULES[vehicle.kind](vehicle, leg)
+        prims = LEG_RULES[vehicle.kind](vehicle, leg)
         _check_depths(vehicle, prims, i, label)
         return schedule(vehicle, prims, a.position, float(a.t), t_end,  # type: ignore[arg-type]
                         yaw, pitch, i, label)
@@ -86,7 +87,7 @@ def leg_earliest_arrival(vehicle: Vehicle, p0: Waypoint, p1: Waypoint, yaw: floa
                          first: bool = False) -> float:
     """Earliest time [s] the baseline reaches ``p1`` from ``p0`` (at ``p0.t``) with heading
     ``yaw``: every fixed manoeuvre plus each flexible move at its top speed."""
-    prims = _RULES[vehicle.kind](vehicle, Leg(p0.position, p1.position, yaw, first=first))
+    prims = LEG_RULES[vehicle.kind](vehicle, Leg(p0.position, p1.position, yaw, first=first))
     return earliest_arrival(prims, p0.position, float(p0.t))  # type: ignore[arg-type]
 
 
@@ -168,7 +169,7 @@ def check_path(vehicle: Vehicle, waypoints: Sequence[Waypoint]) -> Trajectory:
         knots += res.knots
         energy += res.energy
         yaw, pitch = res.yaw, res.pitch
-        if vehicle.kind is Kind.TORPEDO and pitch != 0.0 and i < len(wps) - 2:
+        if vehicle.model.pitch_state and pitch != 0.0 and i < len(wps) - 2:
             knots.append((t_end, yaw, 0.0))  # the reset whose time the set-pitch hold paid
             resets.append(t_end)
             pitch = 0.0

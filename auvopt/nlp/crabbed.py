@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from auvopt.environment import Environment
 from auvopt.nlp.models.base import moving_labels
 from auvopt.trajectory import Status, Trajectory
-from auvopt.vehicle import HoverParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify import verify
 from auvopt.verify.environment import chord_current
 from auvopt.waypoint import Waypoint
@@ -98,13 +98,13 @@ def _knots(vehicle: Vehicle, traj: Trajectory, times: FloatArray, water: FloatAr
     yaw0, pitch0 = traj.attitude(np.array([times[0]]))[0]
     rows = [(times[0], float(yaw0), float(pitch0))]
     yaw, pitch = float(yaw0), float(pitch0)
-    hover = isinstance(vehicle.model, HoverParams)
+    no_pitch = vehicle.model.independent_heave
     for k, w in enumerate(water):
         horizontal = math.hypot(w[0], w[1])
         if horizontal > 1e-9:
             step = math.atan2(w[1], w[0]) - yaw
             yaw += (step + math.pi) % (2 * math.pi) - math.pi  # unwrapped: the short way
-        if not hover and np.linalg.norm(w) > 1e-9:
+        if not no_pitch and np.linalg.norm(w) > 1e-9:
             pitch = math.atan2(w[2], horizontal)
         rows.append(((times[k] + times[k + 1]) / 2, yaw, pitch))
     rows.append((times[-1], yaw, pitch))

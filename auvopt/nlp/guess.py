@@ -24,7 +24,7 @@ from auvopt.environment import Environment
 from auvopt.errors import InfeasibleMission
 from auvopt.nlp.models import KindModel
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
 __all__ = ["GUESS_LABELS", "BaselinePlan", "Phase", "baseline_for", "broken_limits",
@@ -151,11 +151,8 @@ def baseline_for(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
 def _paper_vehicle(vehicle: Vehicle) -> Vehicle:
     """The vehicle without the limits the rule-based plan ignores (battery, acceleration
     limits, torpedo minimum speed and turn radius)."""
-    out = replace(vehicle, battery_capacity=math.inf, max_acceleration=math.inf,
-                  max_deceleration=math.inf)
-    if isinstance(out.model, TorpedoParams):
-        out = replace(out, model=replace(out.model, min_speed=0.0, min_turn_radius=0.0))
-    return out
+    return replace(vehicle, battery_capacity=math.inf, max_acceleration=math.inf,
+                   max_deceleration=math.inf, model=vehicle.model.relaxed_for_rules())
 
 
 def broken_limits(vehicle: Vehicle, relaxed: Vehicle, traj: Trajectory,

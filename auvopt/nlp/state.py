@@ -11,7 +11,7 @@ from auvopt.environment import Environment, check_environment
 from auvopt.errors import InvalidInput
 from auvopt.nlp.guess_env import midpoint_current
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import Kind, TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify import DEFAULT_TOLERANCES
 from auvopt.waypoint import Waypoint, finite_number
 
@@ -83,10 +83,10 @@ class VehicleState:
         if self.speed > vehicle.max_speed * (1 + tol.speed_rtol):
             raise InvalidInput(f"state speed {self.speed:.9g} m/s exceeds {vehicle.name}'s "
                                f"max_speed {vehicle.max_speed:g} m/s")
-        model = vehicle.model
-        if isinstance(model, TorpedoParams) and abs(self.pitch) > model.max_pitch + tol.angle:
+        limit = vehicle.model.pitch_limit()  # inf: the pitch is no state of its own
+        if abs(self.pitch) > limit + tol.angle:
             raise InvalidInput(f"state pitch {self.pitch:g} rad exceeds {vehicle.name}'s "
-                               f"max_pitch {model.max_pitch:g} rad")
+                               f"max_pitch {limit:g} rad")
 
     @classmethod
     def from_trajectory(cls, trajectory: Trajectory, t: float, *,
@@ -114,6 +114,6 @@ class VehicleState:
         v = trajectory.velocities(tt)[0]
         if times[k + 1] > times[k]:
             v = v - midpoint_current(env, points[k:k + 2], times[k:k + 2])[0]
-        hover = vehicle is not None and vehicle.kind is Kind.HOVER
-        speed = float(np.hypot(v[0], v[1]) if hover else np.linalg.norm(v))
+        horizontal = vehicle is not None and vehicle.model.independent_heave
+        speed = float(np.hypot(v[0], v[1]) if horizontal else np.linalg.norm(v))
         return cls(float(p[0]), float(p[1]), float(p[2]), float(yaw), float(pitch), speed)

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from auvopt.nlp.models.glider import glide_progress
-from auvopt.vehicle import GliderParams, HoverParams, Vehicle
+from auvopt.vehicle import GliderParams, Vehicle
 from auvopt.vehicle.files import load_vehicle
 from auvopt.waypoint import Waypoint
 
@@ -62,8 +62,7 @@ def torpedo_missions(n: int, seed: int, max_speed: float = 2.3) -> list[list[Way
 def multi_leg_mission(vehicle: Vehicle, rng: np.random.Generator) -> list[Waypoint]:
     """A random 3-5 waypoint mission in a 240 m box, 0-60 m deep."""
     wps = [Waypoint(0.0, 0.0, 0.0, float(rng.uniform(0, 40)))]
-    heave = vehicle.model.max_heave_speed if isinstance(vehicle.model, HoverParams) else (
-        vehicle.max_speed)
+    heave = vehicle.model.vertical_speed_bound(vehicle)
     for _ in range(int(rng.integers(2, 5))):
         p = rng.uniform([-120, -120, 0], [120, 120, 60])
         d, dz = math.dist(p[:2], wps[-1].position[:2]), abs(p[2] - wps[-1].z)

@@ -256,17 +256,18 @@ def _check_order(values: Mapping[str, float], keys: Mapping[str, _Key], file: st
             )
 
 
-def _check_glider_dynamics(kind: Kind, values: Mapping[str, float],
-                           keys: Mapping[str, _Key], file: str) -> None:
-    """A glider's speed follows its buoyancy: no finite acceleration bound."""
-    if kind is not Kind.GLIDER:
+def _check_surge_dynamics(kind: Kind, values: Mapping[str, float],
+                          keys: Mapping[str, _Key], file: str) -> None:
+    """A kind without surge acceleration (a glider: its speed follows its buoyancy)
+    takes no finite acceleration bound."""
+    if MODEL_CLASS[kind].surge_acceleration:
         return
     for attr in ("max_acceleration", "max_deceleration"):
         if math.isfinite(values[attr]):
             raise VehicleFileError(
                 file, keys[attr].dotted,
-                f"{values[attr]} m/s^2 is not supported for a glider, whose speed follows "
-                f"its buoyancy; leave the key out (no limit)",
+                f"{values[attr]} m/s^2 is not supported for a {kind.value}, whose speed "
+                f"follows its buoyancy; leave the key out (no limit)",
             )
 
 
@@ -284,7 +285,7 @@ def _build(data: Mapping[str, Any], file: str) -> Vehicle:
         else:
             values[attr] = _number(spec, table, file)
     _check_order(values, keys, file)
-    _check_glider_dynamics(kind, values, keys, file)
+    _check_surge_dynamics(kind, values, keys, file)
     model = MODEL_CLASS[kind](**{a: v for a, v in values.items() if a not in _VEHICLE_FIELDS})
     shared = {a: v for a, v in values.items() if a in _VEHICLE_FIELDS}
     return Vehicle(name=name, kind=kind, model=model, description=description, source=source,

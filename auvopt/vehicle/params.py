@@ -5,6 +5,11 @@ power, battery, the optional surge acceleration bounds and yaw power constant) a
 kind-specific block: :class:`HoverParams` (Typhoon, MARTA), :class:`TorpedoParams`
 (Remus) or :class:`GliderParams` (SeaGlider). Vehicles are read from TOML files by
 :func:`auvopt.load_vehicle`. All quantities are SI.
+
+The parameter class is the kind's record in this, the lowest, layer: what the other
+layers ask of a kind that follows from its parameters alone (its power law, vertical
+speed bound, whether the pitch is a state, ...) is a class attribute or method of it, so
+no module tests the type of ``Vehicle.model``. :data:`MODEL_CLASS` registers the classes.
 """
 
 from __future__ import annotations
@@ -14,11 +19,12 @@ import math
 import numbers
 from dataclasses import dataclass
 from enum import Enum
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from auvopt.errors import InvalidInput
+from auvopt.vehicle.power import glide_buoyancy
 
 __all__ = ["MODEL_CLASS", "GliderParams", "HoverParams", "Kind", "ModelParams", "TorpedoParams",
            "Vehicle"]
@@ -51,9 +57,39 @@ class HoverParams:
     k_heave: float
     k_surge: float
 
+    #: the vehicle moves vertically on its own thrusters: its attitude is a yaw only (the
+    #: pitch stays 0) and ``max_speed``, the surge limits and a state's speed are horizontal
+    independent_heave: ClassVar[bool] = True
+    #: the pitch is a state of its own (rate bound, ``|theta| <= max_pitch`` at every
+    #: knot, 0 at the start, reset between the rule-based plan's legs)
+    pitch_state: ClassVar[bool] = False
+    #: the surge speed may carry ``max_acceleration`` / ``max_deceleration``
+    surge_acceleration: ClassVar[bool] = True
+
     def limits_text(self) -> str:
         """The kind-specific limits as short text (the ``auvopt vehicles`` table)."""
         return f"heave <= {self.max_heave_speed:g} m/s"
+
+    def propulsion_power(self, uh: float, w: float) -> float:
+        """Power [W] at horizontal speed ``uh`` and vertical speed ``w`` [m/s]:
+        ``k_heave*|w|^3 + k_surge*uh^3``."""
+        return self.k_heave * abs(w) ** 3 + self.k_surge * uh**3
+
+    def vertical_speed_bound(self, vehicle: Vehicle) -> float:
+        """Bound on ``|w|`` [m/s]: ``max_heave_speed``."""
+        return self.max_heave_speed
+
+    def pitch_limit(self) -> float:
+        """Bound on a pitch state [rad]: none (``inf``), the pitch stays 0."""
+        return math.inf
+
+    def cubic_cruise(self) -> tuple[float, float] | None:
+        """``(k, v_min)`` of the cruise power ``k*v^3`` [W] for ``v >= v_min`` [m/s]."""
+        return self.k_surge, 0.0
+
+    def relaxed_for_rules(self) -> HoverParams:
+        """The parameters without the limits the rule-based plan ignores: all of them."""
+        return self
 
 
 @dataclass(frozen=True)
@@ -86,9 +122,36 @@ class TorpedoParams:
     min_speed: float = 0.0
     min_turn_radius: float = 0.0
 
+    independent_heave: ClassVar[bool] = False
+    pitch_state: ClassVar[bool] = True
+    surge_acceleration: ClassVar[bool] = True
+
     def limits_text(self) -> str:
         """The kind-specific limits as short text (the ``auvopt vehicles`` table)."""
         return f"pitch <= {self.max_pitch:g} rad, pitch rate <= {self.max_pitch_rate:g} rad/s"
+
+    def propulsion_power(self, uh: float, w: float) -> float:
+        """Power [W] at horizontal speed ``uh`` and vertical speed ``w`` [m/s]:
+        ``k_surge*v^3``, ``v = sqrt(uh^2 + w^2)``."""
+        speed = math.sqrt(uh**2 + w**2)
+        return self.k_surge * speed**3
+
+    def vertical_speed_bound(self, vehicle: Vehicle) -> float:
+        """Bound on ``|w|`` [m/s]: the vehicle's ``max_speed``."""
+        return vehicle.max_speed
+
+    def pitch_limit(self) -> float:
+        """Bound on the pitch state ``|theta|`` [rad]: ``max_pitch``."""
+        return self.max_pitch
+
+    def cubic_cruise(self) -> tuple[float, float] | None:
+        """``(k, v_min)`` of the cruise power ``k*v^3`` [W] for ``v >= v_min`` [m/s]."""
+        return self.k_surge, self.min_speed
+
+    def relaxed_for_rules(self) -> TorpedoParams:
+        """The parameters without the limits the rule-based plan ignores (it refuses the
+        stops and turns on the spot they forbid): no ``min_speed``, no ``min_turn_radius``."""
+        return dataclasses.replace(self, min_speed=0.0, min_turn_radius=0.0)
 
 
 @dataclass(frozen=True)
@@ -124,10 +187,40 @@ class GliderParams:
     water_density: float
     hull_length: float
 
+    independent_heave: ClassVar[bool] = False
+    pitch_state: ClassVar[bool] = False
+    #: the speed follows the buoyancy: no surge acceleration bounds
+    surge_acceleration: ClassVar[bool] = False
+
     def limits_text(self) -> str:
         """The kind-specific limits as short text (the ``auvopt vehicles`` table)."""
         return (f"pitch {self.min_pitch:g}..{self.max_pitch:g} rad, "
                 f"buoyancy <= {self.max_buoyancy:.4g} N")
+
+    def propulsion_power(self, uh: float, w: float) -> float:
+        """Power [W] at horizontal speed ``uh`` and vertical speed ``w`` [m/s]:
+        ``|B| |w|`` with the steady-glide buoyancy (``nan`` past a stall); 0 at rest."""
+        speed = math.sqrt(uh**2 + w**2)
+        if speed == 0.0:
+            return 0.0
+        theta = math.atan2(w, uh)
+        return abs(glide_buoyancy(self, speed, theta)) * abs(w)
+
+    def vertical_speed_bound(self, vehicle: Vehicle) -> float:
+        """Bound on ``|w|`` [m/s]: the vehicle's ``max_speed``."""
+        return vehicle.max_speed
+
+    def pitch_limit(self) -> float:
+        """Bound on a pitch state [rad]: none (``inf``), the pitch is the path angle."""
+        return math.inf
+
+    def cubic_cruise(self) -> tuple[float, float] | None:
+        """None: the cruise is a glide, not a ``k*v^3`` law."""
+        return None
+
+    def relaxed_for_rules(self) -> GliderParams:
+        """The parameters without the limits the rule-based plan ignores: all of them."""
+        return self
 
 
 ModelParams = HoverParams | TorpedoParams | GliderParams
@@ -270,11 +363,11 @@ class Vehicle:
         if values.get("max_pitch", 0.0) >= math.pi / 2:
             raise InvalidInput(f"vehicle {self.name!r}: max_pitch={values['max_pitch']:g} rad "
                                f"must be below pi/2")
-        if self.kind is Kind.GLIDER:
+        if not self.model.surge_acceleration:
             for key in ("max_acceleration", "max_deceleration"):
                 bound = float(getattr(self, key))
                 if math.isfinite(bound):
                     raise InvalidInput(
                         f"vehicle {self.name!r}: {key}={bound:g} m/s^2 is not supported for "
-                        f"a glider, whose speed follows its buoyancy; leave {key} at inf "
-                        f"(no limit)")
+                        f"a {self.kind.value}, whose speed follows its buoyancy; leave {key} "
+                        f"at inf (no limit)")

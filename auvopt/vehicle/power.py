@@ -9,10 +9,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from auvopt.vehicle.params import GliderParams, HoverParams, TorpedoParams, Vehicle
+if TYPE_CHECKING:  # the parameter classes call this module's glide polar
+    from auvopt.vehicle.params import GliderParams, Vehicle
 
 __all__ = [
     "glide_buoyancy",
@@ -99,21 +101,12 @@ def glide_speed_range(g: GliderParams, max_speed: float, theta: float) -> tuple[
 def motion_power(vehicle: Vehicle, vx: float, vy: float, vz: float) -> float:
     """Propulsion power at a constant velocity ``(vx, vy, vz)`` [W], hotel excluded.
 
-    hover ``k_heave |w|^3 + k_surge |u_h|^3``; torpedo ``k_surge |v|^3``;
-    glider ``|B| |V sin theta|`` with the steady-glide buoyancy (``nan`` past a stall).
+    The kind's law, ``propulsion_power`` of its parameter class: hover
+    ``k_heave |w|^3 + k_surge |u_h|^3``; torpedo ``k_surge |v|^3``; glider
+    ``|B| |V sin theta|`` with the steady-glide buoyancy (``nan`` past a stall).
     Zero velocity costs nothing.
     """
-    m = vehicle.model
-    uh = math.hypot(vx, vy)
-    if isinstance(m, HoverParams):
-        return m.k_heave * abs(vz) ** 3 + m.k_surge * uh**3
-    speed = math.sqrt(uh**2 + vz**2)
-    if isinstance(m, TorpedoParams):
-        return m.k_surge * speed**3
-    if speed == 0.0:
-        return 0.0
-    theta = math.atan2(vz, uh)
-    return abs(glide_buoyancy(m, speed, theta)) * abs(vz)
+    return vehicle.model.propulsion_power(math.hypot(vx, vy), vz)
 
 
 def yaw_power(vehicle: Vehicle, rate: float) -> float:

@@ -7,13 +7,16 @@ itself (``docs/models.md`` §6).
 
 - :mod:`auvopt.verify.core`: violations, tolerances, segments;
 - :mod:`auvopt.verify.checks`: the vehicle and mission checks and :func:`verify`;
+- :mod:`auvopt.verify.kinds`: each vehicle kind's own checks and power, one record per
+  kind (:mod:`auvopt.verify.hover`, :mod:`auvopt.verify.torpedo`,
+  :mod:`auvopt.verify.glider`);
 - :mod:`auvopt.verify.environment`: currents, acceleration limits, yaw power, seabed and
   no-go zones.
 """
 
 from auvopt.verify.checks import verify
 from auvopt.verify.core import DEFAULT_TOLERANCES, Tolerances, Violation
-from auvopt.verify.motion import steady_glide_buoyancy
+from auvopt.verify.glider import steady_glide_buoyancy
 from auvopt.verify.report import VerificationReport
 
 __all__ = [

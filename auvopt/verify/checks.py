@@ -71,7 +71,7 @@ from auvopt.environment import Environment, with_constraints
 from auvopt.errors import InvalidInput
 from auvopt.mission import check_vehicle
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify import environment as venv
 from auvopt.verify.constraints import check_constraints
 from auvopt.verify.core import (
@@ -82,6 +82,7 @@ from auvopt.verify.core import (
 )
 from auvopt.verify.course import check_course
 from auvopt.verify.energy import check_energy, recompute_energy
+from auvopt.verify.kinds import checks_of
 from auvopt.verify.mission import (
     check_depth,
     check_initial_attitude,
@@ -92,12 +93,7 @@ from auvopt.verify.mission import (
     knots_usable,
     sample_times,
 )
-from auvopt.verify.motion import (
-    attitude_mid,
-    check_attitude,
-    check_motion,
-    check_turn_radius,
-)
+from auvopt.verify.motion import attitude_mid, check_attitude
 from auvopt.verify.report import VerificationReport, make_report
 from auvopt.waypoint import Waypoint
 
@@ -313,14 +309,17 @@ def verify(
     out += check_resimulation(trajectory, seg, interior, seg_of, tol)
     out += check_position_jumps(seg)
     att = attitude_mid(trajectory, water) if knots_ok else None
-    out += check_motion(vehicle, water, att, tol)
+    kind, model = checks_of(vehicle), vehicle.model
+    out += kind.motion(vehicle, model, water, att, tol)
     out += venv.check_acceleration(vehicle, water, tol, float(initial_speed))
     if knots_ok:
         out += check_initial_attitude(vehicle, trajectory, mission, tol, initial_attitude)
-        out += check_attitude(vehicle, trajectory, tol, jumps)
+        out += check_attitude(vehicle, trajectory, tol)
+        if kind.attitude is not None:
+            out += kind.attitude(model, trajectory, tol, jumps)
         out += check_course(vehicle, trajectory, water, tol, samples_per_segment)
-        if isinstance(vehicle.model, TorpedoParams) and vehicle.model.min_turn_radius > 0:
-            out += check_turn_radius(vehicle.model, trajectory, water, tol)
+        if kind.turn is not None:
+            out += kind.turn(model, trajectory, water, tol)
     energy = recompute_energy(vehicle, trajectory, water, tol)
     if vehicle.k_yaw > 0.0:
         energy += venv.yaw_energy(vehicle.k_yaw, knots, trajectory.start_time,

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import HoverParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify.core import (
     BoolArray,
     FloatArray,
@@ -147,7 +147,7 @@ def check_course(vehicle: Vehicle, traj: Trajectory, seg: Segments, tol: Toleran
 
     course = np.arctan2(seg.vel[:, 1], seg.vel[:, 0])
     out = _check_angle("yaw_course", "yaw", seg, angle(0), course, seg.moving_h, True, tol)
-    if not isinstance(vehicle.model, HoverParams):
+    if not vehicle.model.independent_heave:  # heave moves it vertically: no pitch
         out += _check_angle("pitch_course", "pitch", seg, angle(1), path_angle(seg),
                             seg.moving, False, tol)
     return out

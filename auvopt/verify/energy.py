@@ -7,46 +7,23 @@ import math
 
 import numpy as np
 
-from auvopt.errors import InvalidInput
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import GliderParams, HoverParams, TorpedoParams, Vehicle
-from auvopt.verify.core import (
-    FloatArray,
-    Segments,
-    Tolerances,
-    Violation,
-)
-from auvopt.verify.motion import glider_buoyancy
+from auvopt.vehicle import Vehicle
+from auvopt.verify.core import Segments, Tolerances, Violation
+from auvopt.verify.kinds import checks_of
 
 __all__ = ["check_energy", "recompute_energy"]
 
 
-def _segment_power(vehicle: Vehicle, seg: Segments, tol: Tolerances) -> FloatArray:
-    """Propulsion power of every segment [W] (hotel excluded); ``nan`` for a stalled glide.
-
-    Of the velocity in ``seg``: through the water when a current is given.
-
-    hover ``k_heave |w|^3 + k_surge |u_h|^3``; torpedo ``k_surge |v|^3``; glider
-    ``|B| |V sin theta| = |B| |w|`` on moving segments, 0 on holds.
-    """
-    model = vehicle.model
-    w = np.abs(seg.vel[:, 2])
-    if isinstance(model, HoverParams):
-        out: FloatArray = model.k_heave * w**3 + model.k_surge * seg.speed_h**3
-    elif isinstance(model, TorpedoParams):
-        out = model.k_surge * seg.speed**3
-    elif isinstance(model, GliderParams):
-        buoy, stalled = glider_buoyancy(model, seg, tol)
-        out = np.where(stalled, np.nan, np.where(seg.moving, buoy * w, 0.0))
-    else:
-        raise InvalidInput(f"unknown vehicle model type {type(model).__name__}")
-    return out
-
-
 def recompute_energy(vehicle: Vehicle, traj: Trajectory, seg: Segments, tol: Tolerances
                       ) -> float:
-    """``E = sum_i P_i dt_i + P_hotel (t_end - t_start)`` [J], exact for constant velocity."""
-    power = _segment_power(vehicle, seg, tol)
+    """``E = sum_i P_i dt_i + P_hotel (t_end - t_start)`` [J], exact for constant velocity.
+
+    ``P_i`` is the kind's propulsion power of segment ``i`` (its record's ``power``;
+    ``nan`` for a stalled glide), of the velocity in ``seg``: through the water when a
+    current is given.
+    """
+    power = checks_of(vehicle).power(vehicle.model, seg, tol)
     timed = seg.timed
     return float(np.sum(power[timed] * seg.dt[timed])) + vehicle.hotel_power * traj.duration
 

@@ -54,7 +54,7 @@ import numpy as np
 
 from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
-from auvopt.vehicle import HoverParams, TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify.core import (
     FloatArray,
     IntArray,
@@ -170,12 +170,9 @@ def check_acceleration(vehicle: Vehicle, seg: Segments, tol: Tolerances,
     if not (math.isfinite(a_max) or math.isfinite(d_max)):
         return []
     model = vehicle.model
-    if isinstance(model, HoverParams):
-        surge = seg.speed_h
-    elif isinstance(model, TorpedoParams):
-        surge = seg.speed
-    else:
+    if not model.surge_acceleration:  # a glider's speed follows its buoyancy
         return []
+    surge = seg.speed_h if model.independent_heave else seg.speed
     idx = np.flatnonzero(seg.timed)
     if idx.size == 0:
         return []

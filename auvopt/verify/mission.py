@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import TorpedoParams, Vehicle
+from auvopt.vehicle import Vehicle
 from auvopt.verify.core import (
     FloatArray,
     Segments,
@@ -163,7 +163,7 @@ def _check_given_attitude(vehicle: Vehicle, traj: Trajectory, given: tuple[float
         out.append(Violation("initial_yaw", err, tol.heading_align, traj.start_time,
                              f"start yaw {yaw0:.9g} rad, the given start yaw is "
                              f"{given[0]:.9g} rad"))
-    if isinstance(vehicle.model, TorpedoParams) and abs(pitch0 - given[1]) > tol.angle:
+    if vehicle.model.pitch_state and abs(pitch0 - given[1]) > tol.angle:
         out.append(Violation("initial_pitch", abs(float(pitch0 - given[1])), tol.angle,
                              traj.start_time, f"start pitch {pitch0:.9g} rad, the given "
                              f"start pitch is {given[1]:.9g} rad"))
@@ -206,7 +206,7 @@ def check_initial_attitude(vehicle: Vehicle, traj: Trajectory, mission: Sequence
             out.append(Violation("initial_yaw", err, tol.heading_align, traj.start_time,
                                  f"start yaw {yaw0:.9g} rad, the first destination is at "
                                  f"{want:.9g} rad"))
-    if isinstance(vehicle.model, TorpedoParams) and abs(pitch0) > tol.angle:
+    if vehicle.model.pitch_state and abs(pitch0) > tol.angle:
         out.append(Violation("initial_pitch", abs(float(pitch0)), tol.angle, traj.start_time,
                              "a torpedo starts at pitch 0"))
     return out

@@ -2,14 +2,15 @@
 provides and the chord motion every kind shares; ``docs/models.md`` §3).
 
 A new kind is one more :class:`~auvopt.nlp.models.base.KindModel` subclass in its own
-module, registered in :data:`MODELS` (``docs/architecture.md``).
+module, registered in :data:`MODELS` with one line (``docs/architecture.md``); a model
+that depends on the vehicle's limits says so in its ``for_vehicle``.
 """
 
 from auvopt.nlp.models.base import KindModel
 from auvopt.nlp.models.glider import GliderModel
 from auvopt.nlp.models.hover import HoverModel
 from auvopt.nlp.models.torpedo import TorpedoModel
-from auvopt.vehicle import Kind, TorpedoParams, Vehicle
+from auvopt.vehicle import Kind, Vehicle
 
 __all__ = ["MODELS", "GliderModel", "HoverModel", "KindModel", "TorpedoModel", "model_for"]
 
@@ -18,12 +19,11 @@ MODELS: dict[Kind, KindModel] = {
     Kind.TORPEDO: TorpedoModel(),
     Kind.GLIDER: GliderModel(),
 }
-"""The model of each kind (for a torpedo: without the turn-radius constraints)."""
+"""The model of each kind, as registered (for a torpedo: without the turn-radius
+constraints, which :meth:`~auvopt.nlp.models.base.KindModel.for_vehicle` adds)."""
 
 
 def model_for(vehicle: Vehicle) -> KindModel:
-    """The model of a vehicle: its kind's, with the turn-radius constraints if it has one."""
-    m = vehicle.model
-    if isinstance(m, TorpedoParams) and m.min_turn_radius > 0:
-        return TorpedoModel(turn_radius=True)
-    return MODELS[vehicle.kind]
+    """The model of a vehicle: its kind's, with the constraints of the limits it has (a
+    torpedo's turn radius)."""
+    return MODELS[vehicle.kind].for_vehicle(vehicle)

@@ -126,6 +126,11 @@ class KindModel:
         """Index of control ``name`` in ``control_names``."""
         return self.control_names.index(name)
 
+    def for_vehicle(self, vehicle: Vehicle) -> KindModel:
+        """The model of ``vehicle``: this one, or a variant for the limits it has (a
+        torpedo's turn radius)."""
+        return self
+
     # -------------------------------------------------------------- symbolic model
     def params(self, vehicle: Vehicle) -> list[float]:
         """The numeric values of ``param_names`` for ``vehicle``."""

@@ -45,6 +45,12 @@ class TorpedoModel(KindModel):
     surge_control: ClassVar[str | None] = "v"
     time_exponents: ClassVar[tuple[float, ...]] = (1.0, 1.0, 1.0)
 
+    def for_vehicle(self, vehicle: Vehicle) -> KindModel:
+        """With the turn-radius constraints if the vehicle has a turn radius."""
+        if kind_params(vehicle, TorpedoParams).min_turn_radius > 0:
+            return TorpedoModel(turn_radius=True)
+        return self
+
     def params(self, vehicle: Vehicle) -> list[float]:
         m = kind_params(vehicle, TorpedoParams)
         return [m.k_surge, m.min_turn_radius]
