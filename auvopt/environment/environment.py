@@ -19,7 +19,11 @@ from auvopt.environment.zones import Zone
 from auvopt.errors import InfeasibleMission, InvalidInput
 from auvopt.waypoint import Waypoint
 
-__all__ = ["Environment", "check_environment", "with_constraints"]
+__all__ = ["LAND_CLEARANCE", "Environment", "check_environment", "with_constraints"]
+
+#: water a path needs under it at the surface [m]: a floor ``h - min_altitude`` shallower
+#: than this is land to the guesses (``docs/environment.md`` §4.1)
+LAND_CLEARANCE = 0.5
 
 
 def _zones(value: object) -> tuple[Zone, ...]:
@@ -97,6 +101,14 @@ class Environment(Keyed):
         (``h(x, y) - min_altitude - z >= 0``), the zones, then :attr:`constraints`."""
         bed = () if self.seabed is None else (SeabedClearance(self.seabed, self.min_altitude),)
         return (*bed, *self.zones, *self.constraints)
+
+    @property
+    def reaches_surface(self) -> bool:
+        """Whether the floor ``h - min_altitude`` comes within :data:`LAND_CLEARANCE` of the
+        surface somewhere (land, or water too shallow to pass over): from the seabed's
+        :attr:`~auvopt.environment.Seabed.shallowest`; False when it cannot say."""
+        low = None if self.seabed is None else self.seabed.shallowest
+        return low is not None and low - self.min_altitude < LAND_CLEARANCE
 
     @property
     def is_calm(self) -> bool:

@@ -57,6 +57,12 @@ class Seabed(Keyed):
         check_symbol("y", y, 1)
         return self._symbolic(x, y)
 
+    @property
+    def shallowest(self) -> float | None:
+        """The least depth [m] of the seabed anywhere (negative: land above the surface),
+        or None when the class cannot say (a user's seabed; the default)."""
+        return None
+
     @abstractmethod
     def _depth(self, xy: FloatArray) -> FloatArray:
         """Depth at validated positions ``(n, 2)``."""
@@ -85,6 +91,10 @@ class FlatSeabed(Seabed):
     @property
     def key(self) -> tuple[Any, ...]:
         return ("FlatSeabed", self.water_depth)
+
+    @property
+    def shallowest(self) -> float:
+        return self.water_depth
 
     def _depth(self, xy: FloatArray) -> FloatArray:
         return np.full(xy.shape[0], self.water_depth)
@@ -128,6 +138,12 @@ class Seamount(Seabed):
         object.__setattr__(self, "radius", positive("Seamount.radius", radius))
 
     @property
+    def shallowest(self) -> float:
+        """The summit's depth ``depth - height`` [m] (or the far field, for a negative
+        height: a basin)."""
+        return min(self.water_depth, self.water_depth - self.height)
+
+    @property
     def key(self) -> tuple[Any, ...]:
         return ("Seamount", self.water_depth, self.height, self.x0, self.y0, self.radius)
 
@@ -169,6 +185,12 @@ class GriddedSeabed(Seabed):
         object.__setattr__(self, "y", ys)
         object.__setattr__(self, "depths", h)
         object.__setattr__(self, "_spline", GridSpline("gridded_seabed", (xs, ys), (h,)))
+
+    @property
+    def shallowest(self) -> float:
+        """The least depth of the grid's nodes [m] (the spline between them may dip a
+        little further)."""
+        return float(np.min(self.depths))
 
     @property
     def key(self) -> tuple[Any, ...]:

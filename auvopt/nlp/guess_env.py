@@ -11,6 +11,12 @@ The baseline plans in still water over no terrain; its path is only a guess here
 - *around high ground* (:class:`Guess` ``seabed_around``, a later try): the nodes of a leg
   below the floor are first treated as one circular obstacle (their horizontal centroid,
   radius their largest distance from it) and detoured like a zone;
+- *round land* (:class:`Guess` ``water``, on in every guess): a leg whose straight path
+  crosses land (:func:`~auvopt.environment.water.crosses_land`: a floor shallower than
+  0.5 m, which no lift clears) has its nodes moved onto the shortest path through water
+  (:func:`~auvopt.environment.water.water_path`) at the same along-track fraction (arc
+  length), before the zones and the lift; the times stay the baseline's (the NLP sets
+  the speeds, so a path too long for the leg's time at ``max_speed`` is left to it);
 - the yaw of moved nodes follows the new path (central differences), keeping the
   baseline's winding.
 """
@@ -24,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.environment import Environment
+from auvopt.environment.water import LAND_CLEARANCE, crosses_land, water_path
 from auvopt.environment.zones import Cylinder, Sphere, Zone
 
 __all__ = ["STRAIGHT", "Guess", "clear_path", "crab_yaw", "follow_path_yaw", "midpoint_current"]
@@ -42,10 +49,14 @@ class Guess:
         0: each zone on the side the straight path passes it; 1: the far side.
     seabed_around : bool
         Go around high ground (horizontally) instead of over it.
+    water : bool
+        Route a leg whose straight path crosses land along the shortest path through
+        water.
     """
 
     zone_side: int = 0
     seabed_around: bool = False
+    water: bool = True
 
 
 #: the first guess: zones on the nearer side, over high ground
@@ -116,6 +127,24 @@ def _high_ground(env: Environment, pos: FloatArray, margin: float) -> Cylinder |
     return Cylinder(float(c[0]), float(c[1]), radius=max(radius, margin))
 
 
+def _along_water(env: Environment, pos: FloatArray, first: int, last: int) -> bool:
+    """Move the inner nodes of the leg ``first -> last`` onto the water path when its
+    straight path crosses land, at the same along-track fraction; whether they moved."""
+    a, b = pos[first], pos[last]
+    if last <= first + 1 or not crosses_land(env, a, b):
+        return False
+    path = water_path(env, a, b)
+    if path is None:  # no route found: the straight guess stays (the proofs come first)
+        return False
+    chord = b[:2] - a[:2]
+    span = float(np.dot(chord, chord))
+    inner = pos[first + 1:last]
+    f = (inner[:, :2] - a[:2]) @ chord / span if span > 0 else np.linspace(
+        0.0, 1.0, last - first + 1)[1:-1]
+    pos[first + 1:last, :2] = path.at_fraction(f)
+    return True
+
+
 #: rounds of the constraints' repairs (alternating projections onto their sets)
 REPAIR_ROUNDS = 20
 
@@ -170,14 +199,18 @@ def clear_path(env: Environment | None, pos: FloatArray, leg_ends: list[tuple[in
         if env.constraints and times is not None and last > first + 1:
             leg = slice(first, last + 1)
             out[leg] = _repaired(env, out[leg], np.asarray(times, dtype=float)[leg])
+        routed = env.seabed is not None and guess.water and _along_water(env, out, first, last)
         for zone in env.zones:
             out[inner] = _detour(zone, out[inner], out[first], out[last], guess.zone_side)
         if env.seabed is None:
             continue
-        mount = _high_ground(env, out[inner], margin) if guess.seabed_around else None
+        around = guess.seabed_around and not routed
+        mount = _high_ground(env, out[inner], margin) if around else None
         if mount is not None:
             out[inner] = _detour(mount, out[inner], out[first], out[last], 0)
-        out[inner] = _lift(env, out[inner], margin)
+        # a routed leg runs in water deep enough for it: a lift by the mission-wide margin
+        # would only take it to the surface
+        out[inner] = _lift(env, out[inner], LAND_CLEARANCE if routed else margin)
     return out
 
 

@@ -21,6 +21,13 @@ stated in the message with its numbers (``docs/models.md`` §6):
   ``k_surge max(|w|, min_speed)^3``; a glider's bound is 0) plus the hotel power times the
   duration.
 
+- **land** (a :class:`~auvopt.environment.GriddedSeabed`): two consecutive waypoints in
+  different components of the water, joined by no path on which the floor is at or
+  below the surface (:func:`~auvopt.environment.water.land_proof`: each knot cell of the
+  B-spline is at most as deep as its largest coefficient; ``docs/environment.md`` §4.1).
+  No claim is made that a path through water is too long for a leg's time: the grid's
+  shortest path is no lower bound on the true one.
+
 The depth envelope, the seabed and the no-go zones of the waypoints themselves are
 checked by :func:`~auvopt.mission.validate_mission` and
 :meth:`~auvopt.Environment.check_mission`. Fields other than a uniform current give no
@@ -36,13 +43,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from auvopt.environment import Environment
+from auvopt.environment.water import land_proof
 from auvopt.errors import InfeasibleMission
 from auvopt.nlp.models import model_for
 from auvopt.vehicle import Vehicle
 from auvopt.waypoint import Waypoint
 
-__all__ = ["CLEARLY_OPTIMAL", "check_battery", "check_reachable", "clearly_optimal",
-           "least_energy", "uniform_current"]
+__all__ = ["CLEARLY_OPTIMAL", "check_battery", "check_land", "check_reachable",
+           "clearly_optimal", "least_energy", "uniform_current"]
 
 #: a result within this share of the energy lower bound needs no other guess
 CLEARLY_OPTIMAL = 1e-3
@@ -100,12 +108,14 @@ def _earliest(parts: Sequence[tuple[str, str, float, float]], t0: float, dt: flo
 def check_reachable(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[bool],
                     environment: Environment | None) -> None:
     """Raise :class:`~auvopt.InfeasibleMission` for a leg no trajectory can fly in time (the
-    mean-speed bound) or, with a free arrival, at all (a uniform current it cannot beat).
+    mean-speed bound) or, with a free arrival, at all (a uniform current it cannot beat),
+    or whose ends land separates (:func:`check_land`, first).
 
     ``fixed[i]``: whether waypoint ``i``'s time binds (else the leg's arrival is free).
     In still water the error's ``earliest_arrival`` is the bound's: the time at which the
     mean speeds would reach their limits.
     """
+    check_land(wps, environment)
     c = uniform_current(environment)
     if c is None:
         return
@@ -127,6 +137,23 @@ def check_reachable(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[b
     for i, (a, b) in enumerate(zip(wps, wps[1:])):
         if not (fixed[i] and fixed[i + 1]):
             _check_free_leg(vehicle, i, np.array(b.position) - np.array(a.position), c)
+
+
+def check_land(wps: Sequence[Waypoint], environment: Environment | None) -> None:
+    """Raise :class:`~auvopt.InfeasibleMission` (``limit="land"``) when land separates
+    two consecutive waypoints: every path between them crosses ground where the floor
+    ``h - min_altitude`` is above the surface, so no depth ``z >= 0`` keeps it
+    (:func:`~auvopt.environment.water.land_proof`, for a gridded seabed only).
+
+    The error's ``value`` is the depth bound [m] of the separating cells that border the
+    enclosed water, ``bound`` the ``min_altitude`` [m] the vehicle needs.
+    """
+    if environment is None or environment.seabed is None or len(wps) < 2:
+        return
+    proof = land_proof(environment, [(w.x, w.y) for w in wps])
+    if proof is not None:
+        raise InfeasibleMission(proof.message, limit="land", value=proof.deepest,
+                                bound=environment.min_altitude, leg=proof.leg)
 
 
 def _check_free_leg(vehicle: Vehicle, i: int, d: FloatArray, c: FloatArray) -> None:

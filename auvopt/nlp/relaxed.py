@@ -24,6 +24,7 @@ from auvopt.environment import Environment
 from auvopt.errors import InfeasibleMission, SolverError
 from auvopt.mission import validate_mission
 from auvopt.nlp.options import PlanOptions
+from auvopt.nlp.proofs import check_land
 from auvopt.trajectory import Status, Trajectory
 from auvopt.vehicle import Vehicle
 from auvopt.verify import verify
@@ -54,10 +55,11 @@ def plan_relaxed(solve: RelaxedSolve, vehicle: Vehicle, waypoints: Sequence[Wayp
     against the mission with that time left out, as the full solve's is."""
     if env is None or not env.clearances:
         return None, 0.0
-    # the waypoints against the full environment first (a waypoint on land is refused
-    # before any solve); prepare() checks the relaxed one again
+    # the waypoints against the full environment first (a waypoint on land, or waypoints
+    # that land separates, are refused before any solve); prepare() checks again
     mission = validate_mission(vehicle, waypoints, require_times=False)
     env.check_mission(mission)
+    check_land(mission, env)  # a lake's proof before any solve
     start = time.monotonic()
     free = Environment(current=env.current) if env.current is not None else None
     try:

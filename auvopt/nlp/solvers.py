@@ -221,6 +221,12 @@ def build_solver(tr: Transcription, name: str, *, max_iter: int, tol: float,
     if name == "ipopt":
         stop = StopAt(tr.n_w, ng, tr.n_params)
         opts = {**_ipopt_options(max_iter, tol, warm), **tr.derivatives}
+        env = tr.structure.extras.environment
+        if env is not None and env.reaches_surface:
+            # IPOPT relaxes every bound by 1e-8 of its scaled size: a path that hugs a
+            # coast at the surface then sits 1e-8 L above it and, its depth clipped to 0,
+            # 1e-8 L below the floor there (44 um for a 4.4 km leg). Exact bounds here.
+            opts["ipopt.bound_relax_factor"] = 0.0
         return _ipopt(tr, {**opts, "iteration_callback": stop}, stop)
     if name == "sqp-osqp":
         from auvopt.nlp.sqp import SqpSettings, sqp_solver

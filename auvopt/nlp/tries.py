@@ -1,7 +1,9 @@
 """Which initial guesses :func:`~auvopt.plan` tries, in turn, and what the result says of
 them.
 
-After the baseline's own guess (over high ground, each no-go zone on the nearer side):
+After the baseline's own guess (over high ground, each no-go zone on the nearer side, a
+leg that crosses land routed along the shortest path through water:
+:mod:`auvopt.nlp.guess_env`, ``docs/environment.md`` §4.1):
 the far side of every zone; around high ground, when the baseline's path meets the
 seabed; for a glider in a current one dive and climb per leg (``yoyos=1``: holding a
 course against a current needs a glider to keep gliding, deeper than the baseline's

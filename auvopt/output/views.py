@@ -163,6 +163,36 @@ def _seabed_profile(ax: Any, env: Environment, trajectories: Sequence[Trajectory
     ax.plot(xyz[order, 0], floor, color="saddlebrown", lw=1)
 
 
+#: nodes per side of the plan view's land sampling
+LAND_SAMPLES = 200
+
+
+def _land(env: Environment, xlim: tuple[float, float], ylim: tuple[float, float]
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The floor ``h - min_altitude`` [m] on a grid over the view, None when it is nowhere
+    above the surface there (or there is no seabed)."""
+    if env.seabed is None:
+        return None
+    gx, gy = np.meshgrid(np.linspace(*xlim, LAND_SAMPLES), np.linspace(*ylim, LAND_SAMPLES))
+    floor = np.asarray(env.floor(np.column_stack([gx.ravel(), gy.ravel()])),
+                       dtype=float).reshape(gx.shape)
+    return (gx, gy, floor) if np.any(floor < 0.0) else None
+
+
+def _draw_land_xy(ax: Any, env: Environment, xlim: tuple[float, float],
+                  ylim: tuple[float, float]) -> None:
+    """Land, where the floor ``h - min_altitude`` is above the surface, filled (a
+    contour of the seabed sampled on the view)."""
+    land = _land(env, xlim, ylim)
+    if land is None:
+        return
+    gx, gy, floor = land
+    ax.contourf(gx, gy, floor, levels=[float(np.min(floor)) - 1.0, 0.0], colors=["tan"],
+                alpha=0.8)
+    ax.contour(gx, gy, floor, levels=[0.0], colors=["saddlebrown"], linewidths=0.8)
+    ax.fill([], [], color="tan", alpha=0.8, label="land (floor above the surface)")
+
+
 def _paths(ax: Any, trajectories: Sequence[Trajectory], i: int, j: int) -> None:
     for traj in trajectories:
         xyz = sample_path(traj)
@@ -177,6 +207,7 @@ def _draw_xy(ax: Any, trajectories: Sequence[Trajectory], env: Environment) -> N
                     + [np.asarray(o, dtype=float).reshape(-1, 2)
                        for c in env.constraints for o in c.outline()])
     xlim, ylim = _widened(_limits(pts[:, 0]), _limits(pts[:, 1]))
+    _draw_land_xy(ax, env, xlim, ylim)
     _draw_zones_xy(ax, env)
     _draw_constraints_xy(ax, env)
     _draw_current(ax, env, trajectories, xlim, ylim)
@@ -224,7 +255,9 @@ def plot_trajectory(trajectories: Trajectory | Sequence[Trajectory],
     baselines are dashed; the first trajectory's waypoints are marked. With an
     ``environment``: zones (grown by their margins) as discs in the plan view and as
     their x-z sections in the profile; every constraint's outline (an operating area, an
-    acoustic node's range) dashed in the plan view; the seabed depth under the first path,
+    acoustic node's range) dashed in the plan view; land (where the floor ``h -
+    min_altitude`` is above the surface) filled in the plan view; the seabed depth under
+    the first path,
     filled, in the profile; current arrows at the first path's mean depth and start time in the plan
     view.
 
