@@ -11,6 +11,7 @@ import typing
 import pytest
 
 from auvopt.baseline.planner import LEG_RULES
+from auvopt.nlp.candidates import KIND_GUESSES
 from auvopt.nlp.models import MODELS, model_for
 from auvopt.vehicle import Kind, ModelParams, bundled_vehicles, load_vehicle
 from auvopt.vehicle.files import _schema
@@ -50,6 +51,7 @@ def test_the_vehicle_file_schema_fills_every_parameter(kind: Kind) -> None:
 def test_every_kind_has_a_leg_rule_and_an_nlp_model() -> None:
     assert set(LEG_RULES) == set(KINDS)
     assert set(MODELS) == set(KINDS)
+    assert set(KIND_GUESSES) == set(KINDS)
     for kind, model in MODELS.items():
         assert model.kind is kind, type(model).__name__
 

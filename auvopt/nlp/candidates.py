@@ -36,7 +36,7 @@ from auvopt.vehicle import Kind, TorpedoParams, Vehicle
 from auvopt.verify import verify
 from auvopt.waypoint import Waypoint
 
-__all__ = ["Candidates", "candidates"]
+__all__ = ["KIND_GUESSES", "Candidates", "candidates"]
 
 #: a free final leg of a saw-tooth guess lasts this many times its shortest
 FREE_LEG_SLACK = 1.2
@@ -148,6 +148,41 @@ def _glider_plans(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: list[bool],
     return [fewest, more]
 
 
+def _rule_guesses(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: list[bool],
+                  free_last: bool, environment: Environment | None, yoyos: int | None,
+                  refusals: list[str]) -> list[BaselinePlan | None]:
+    """A hover vehicle's guess: the rules."""
+    return [_rules(vehicle, wps, free_last, environment, yoyos, refusals)]
+
+
+def _torpedo_guesses(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: list[bool],
+                     free_last: bool, environment: Environment | None, yoyos: int | None,
+                     refusals: list[str]) -> list[BaselinePlan | None]:
+    """A torpedo's: the Dubins-style path first when it can neither stop nor turn on the
+    spot (a minimum speed or turn radius), then the rules."""
+    m = vehicle.model
+    if not (isinstance(m, TorpedoParams) and (m.min_speed > 0 or m.min_turn_radius > 0)):
+        return _rule_guesses(vehicle, wps, fixed, free_last, environment, yoyos, refusals)
+    dubins = dubins_for(vehicle, wps, fixed, environment)
+    if dubins is None:
+        refusals.append("the Dubins path: no speed within the bounds fits a leg's time")
+    return [dubins, _rules(vehicle, wps, free_last, environment, yoyos, refusals)]
+
+
+def _glider_guesses(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: list[bool],
+                    free_last: bool, environment: Environment | None, yoyos: int | None,
+                    refusals: list[str]) -> list[BaselinePlan | None]:
+    """A glider's: the rules and the saw-tooth transits (these first with ``yoyos``)."""
+    others = _glider_plans(vehicle, wps, fixed, environment, yoyos, refusals)
+    rules = _rules(vehicle, wps, free_last, environment, yoyos, refusals)
+    return [*others, rules] if yoyos is not None else [rules, *others]
+
+
+#: each kind's guesses in the order tried (a new kind: one line)
+KIND_GUESSES = {Kind.HOVER: _rule_guesses, Kind.TORPEDO: _torpedo_guesses,
+                Kind.GLIDER: _glider_guesses}
+
+
 def candidates(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
                environment: Environment | None, yoyos: int | None) -> Candidates:
     """The guesses of a mission, in the order tried (see the module docstring)."""
@@ -155,23 +190,6 @@ def candidates(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
     fixed = [w.t is not None for w in wps]
     if free_last:
         fixed[-1] = False
-    plans: list[BaselinePlan | None]
-    if vehicle.kind is Kind.GLIDER:
-        others = _glider_plans(vehicle, wps, fixed, environment, yoyos, refusals)
-        rules = _rules(vehicle, wps, free_last, environment, yoyos, refusals)
-        plans = [*others, rules] if yoyos is not None else [rules, *others]
-    elif _keeps_moving(vehicle):
-        dubins = dubins_for(vehicle, wps, fixed, environment)
-        if dubins is None:
-            refusals.append("the Dubins path: no speed within the bounds fits a leg's time")
-        plans = [dubins, _rules(vehicle, wps, free_last, environment, yoyos, refusals)]
-    else:
-        plans = [_rules(vehicle, wps, free_last, environment, yoyos, refusals)]
+    plans = KIND_GUESSES[vehicle.kind](vehicle, wps, fixed, free_last, environment, yoyos,
+                                       refusals)
     return Candidates([p for p in plans if p is not None], refusals)
-
-
-def _keeps_moving(vehicle: Vehicle) -> bool:
-    """A torpedo with a minimum speed or turn radius: it can neither stop nor turn on the
-    spot, as the rules do."""
-    m = vehicle.model
-    return isinstance(m, TorpedoParams) and (m.min_speed > 0 or m.min_turn_radius > 0)

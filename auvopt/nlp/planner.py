@@ -196,8 +196,10 @@ class Planner:
     def _search(self, vehicle: Vehicle, obj: Objective, tries: list[tuple[Try, Prepared]],
                 env: Environment | None, deadline: float, exhaustive: bool) -> Trajectory:
         """Solve the tries in turn until ``deadline``: every try with the back end asked
-        for, then, if none was accepted and one reported local infeasibility, with the
-        other interior-point solver; the first accepted result, or with ``exhaustive`` the
+        for, then, if none was accepted, with the back end of
+        :func:`~auvopt.nlp.tries.other_back_end` (the other interior-point solver after a
+        local verdict of infeasibility, the SQP after an iteration limit); the first
+        accepted result, or with ``exhaustive`` the
         least-energy one, else what stands in (``docs/models.md`` §6)."""
         failures: list[str] = []
         found: list[tuple[Try, Prepared, Trajectory]] = []

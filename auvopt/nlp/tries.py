@@ -22,16 +22,16 @@ import numpy as np
 from auvopt.environment import Environment
 from auvopt.nlp.guess import BaselinePlan
 from auvopt.nlp.guess_env import Guess
+from auvopt.nlp.models import MODELS
 from auvopt.nlp.options import PlanOptions
 from auvopt.trajectory import Trajectory
-from auvopt.vehicle import Kind, Vehicle
+from auvopt.vehicle import Vehicle
 
 if TYPE_CHECKING:
     from auvopt.nlp.prepared import Prepared
 
-__all__ = ["FIRST", "LOCAL_VERDICTS", "NEAR_SIDE", "Try", "alternatives", "hits_floor", "noted",
-           "other_back_end",
-           "try_label", "unique_plans"]
+__all__ = ["FIRST", "ITERATION_LIMITS", "LOCAL_VERDICTS", "NEAR_SIDE", "Try", "alternatives",
+           "hits_floor", "noted", "other_back_end", "try_label", "unique_plans"]
 
 #: the note a result planned around no-go zones carries: avoidance is non-convex
 NEAR_SIDE = ("no-go zones: a local optimum passing each zone on the side the straight "
@@ -68,7 +68,7 @@ def alternatives(vehicle: Vehicle, env: Environment | None, opts: PlanOptions,
         tries.append(Try("the far-side detour around every no-go zone", opts, Guess(1)))
     if env is not None and env.seabed is not None and floor_hit():
         tries.append(Try("a detour around the high ground", opts, Guess(seabed_around=True)))
-    if (env is not None and env.current is not None and vehicle.kind is Kind.GLIDER
+    if (env is not None and env.current is not None and MODELS[vehicle.kind].current_yoyos
             and opts.yoyos is None):
         tries.append(Try("a dive and climb per leg (yoyos=1) in the current",
                          replace(opts, yoyos=1), Guess()))
@@ -91,13 +91,28 @@ LOCAL_VERDICTS = ("Infeasible_Problem_Detected", "Restoration_Failed", "SOLVER_R
                   "Infeasible")
 
 
+#: what IPOPT reports when it ran out of iterations
+ITERATION_LIMITS = ("Maximum_Iterations_Exceeded",)
+
+
 def other_back_end(primary: str, failures: list[str]) -> str | None:
     """The back end to try when every try failed with ``primary``: the other
-    interior-point solver, when a failure was a local verdict of infeasibility."""
+    interior-point solver, when a failure was a local verdict of infeasibility; else the
+    SQP (``sqp-osqp``), when one ran out of iterations.
+
+    An interior-point solver that crawls to its iteration limit on a non-convex NLP (the
+    glider's steady glide in a double gyre: full steps of size 1e-2 under a Hessian
+    regularisation of order 1, 500 times) meets an NLP whose Hessian is indefinite in
+    many directions; the SQP convexifies it block by block (``docs/models.md`` §8.1)
+    and converges there."""
     other = {"ipopt": "fatrop", "fatrop": "ipopt"}.get(primary)
-    if other is None or not any(v in f for f in failures for v in LOCAL_VERDICTS):
+    if other is None:
         return None
-    return other
+    if any(v in f for f in failures for v in LOCAL_VERDICTS):
+        return other
+    if any(v in f for f in failures for v in ITERATION_LIMITS):
+        return "sqp-osqp"
+    return None
 
 
 def try_label(attempt: Try, prepared: Prepared) -> str:

@@ -393,15 +393,20 @@ def test_paper_remus_in_a_cross_current_leaves_the_baseline_heading(vehicle, sol
     assert traj.energy <= 534.9 * (1 + 1e-3)
 
 
-@pytest.mark.xfail(strict=True, raises=auvopt.SolverError, reason=(
-    "SeaGlider (0,0,0)@0 -> (100,0,40)@2000 in DoubleGyre(A=0.05, Lx=200, Ly=100, "
-    "omega=0.01) over a flat 50 m seabed: every guess (the baseline's single dive, yoyos=1) "
-    "ends at Maximum_Iterations_Exceeded and plan() raises SolverError; the currents "
-    "(<= 0.16 m/s) are well under the glider's 0.5 m/s, so a plan should exist"))
 def test_glider_in_a_double_gyre(vehicle):
+    """SeaGlider (0,0,0)@0 -> (100,0,40)@2000 in a time-dependent double gyre (currents up
+    to 0.16 m/s) over a flat 50 m seabed: IPOPT crawls to its iteration limit from every
+    guess (the steady glide's Hessian is indefinite in many directions), and the SQP back
+    end, which convexifies it block by block, plans it (docs/models.md §6). The result
+    is checked in the full environment."""
     from auvopt import DoubleGyre, FlatSeabed, plan
+    from auvopt.verify import verify
 
     env = Environment(current=DoubleGyre(A=0.05, Lx=200.0, Ly=100.0, omega=0.01),
                       seabed=FlatSeabed(50.0), min_altitude=2.0)
-    plan(vehicle("seaglider"), [Waypoint(0.0, 0, 0, 0), Waypoint(2000.0, 100, 0, 40)],
-         environment=env)
+    glider = vehicle("seaglider")
+    mission = [Waypoint(0.0, 0, 0, 0), Waypoint(2000.0, 100, 0, 40)]
+    traj = plan(glider, mission, environment=env, max_wall_time=150.0)
+    assert str(traj.status) in ("optimal", "acceptable")
+    assert verify(glider, traj, mission, environment=env).passed
+    assert 0.0 < traj.energy < 50.0  # [J]: 1.79 J measured; the still-water plan 6.97 J

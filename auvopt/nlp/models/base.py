@@ -106,6 +106,10 @@ class KindModel:
     surge_control: ClassVar[str | None] = None
     #: the control that is the yaw rate [rad/s]
     yaw_control: ClassVar[str] = "r"
+    #: in a current, also try one dive and climb per leg (``yoyos=1``): a vehicle that
+    #: must keep gliding holds a course against the water deeper than its rules' single
+    #: glide (``auvopt/nlp/tries.py``)
+    current_yoyos: ClassVar[bool] = False
     #: ``max_speed`` bounds the horizontal speed only (the vertical has its own bound)
     horizontal_max_speed: ClassVar[bool] = False
     #: ``u_new = u_old * (T_old/T_new)**e``: how each control scales when the same path is

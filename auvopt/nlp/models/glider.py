@@ -125,6 +125,7 @@ class GliderModel(KindModel):
     control_names: ClassVar[tuple[str, ...]] = ("s", "theta", "alpha", "r")
     param_names: ClassVar[tuple[str, ...]] = ("polar_a", "polar_b", "polar_c",
                                               "water_density", "hull_length")
+    current_yoyos: ClassVar[bool] = True
     time_exponents: ClassVar[tuple[float, ...]] = (0.5, 0.0, 0.0, 1.0)  # V = s^2 sqrt(2/rho)
 
     def params(self, vehicle: Vehicle) -> list[float]:
