@@ -156,15 +156,16 @@ def _write_files(traj: Trajectory, vehicle: Vehicle, args: argparse.Namespace,
     write_output("--ns3", args.ns3,
                  lambda stream: stream.write(format_waypoints(traj, origin=args.frame)))
     for label, fmt, path in _exports(args):
-        write_output(label, path, _exporter(traj, fmt, args))
+        write_output(label, path, _exporter(traj, fmt, args, env))
 
 
-def _exporter(traj: Trajectory, fmt: str, args: argparse.Namespace
+def _exporter(traj: Trajectory, fmt: str, args: argparse.Namespace, env: Environment | None
               ) -> Callable[[IO[str]], object]:
-    """What writes ``traj`` in ``fmt`` to a stream (origin, start and dt of the flags)."""
+    """What writes ``traj`` in ``fmt`` to a stream (origin, start and dt of the flags;
+    the map formats draw the environment's land)."""
     def write(stream: IO[str]) -> str:
         return export(traj, stream, fmt, origin=args.frame, start=args.start,
-                      dt=args.export_dt)
+                      dt=args.export_dt, environment=env)
     return write
 
 

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from auvopt.environment import Cylinder, Environment, Sphere
+from auvopt.environment.environment import LAND_CLEARANCE
 from auvopt.errors import InvalidInput
 from auvopt.output.plot import figure_path, legend_label, new_figure, sample_path
 from auvopt.trajectory import Trajectory
@@ -170,27 +171,29 @@ LAND_SAMPLES = 200
 def _land(env: Environment, xlim: tuple[float, float], ylim: tuple[float, float]
           ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The floor ``h - min_altitude`` [m] on a grid over the view, None when it is nowhere
-    above the surface there (or there is no seabed)."""
+    within :data:`~auvopt.environment.environment.LAND_CLEARANCE` of the surface there
+    (or there is no seabed)."""
     if env.seabed is None:
         return None
     gx, gy = np.meshgrid(np.linspace(*xlim, LAND_SAMPLES), np.linspace(*ylim, LAND_SAMPLES))
     floor = np.asarray(env.floor(np.column_stack([gx.ravel(), gy.ravel()])),
                        dtype=float).reshape(gx.shape)
-    return (gx, gy, floor) if np.any(floor < 0.0) else None
+    return (gx, gy, floor) if np.any(floor < LAND_CLEARANCE) else None
 
 
 def _draw_land_xy(ax: Any, env: Environment, xlim: tuple[float, float],
                   ylim: tuple[float, float]) -> None:
-    """Land, where the floor ``h - min_altitude`` is above the surface, filled (a
-    contour of the seabed sampled on the view)."""
+    """Land, where the floor ``h - min_altitude`` is shallower than ``LAND_CLEARANCE``
+    (0.5 m: what the planner routes round, and the map exports draw), filled (a contour
+    of the seabed sampled on the view)."""
     land = _land(env, xlim, ylim)
     if land is None:
         return
     gx, gy, floor = land
-    ax.contourf(gx, gy, floor, levels=[float(np.min(floor)) - 1.0, 0.0], colors=["tan"],
-                alpha=0.8)
-    ax.contour(gx, gy, floor, levels=[0.0], colors=["saddlebrown"], linewidths=0.8)
-    ax.fill([], [], color="tan", alpha=0.8, label="land (floor above the surface)")
+    ax.contourf(gx, gy, floor, levels=[float(np.min(floor)) - 1.0, LAND_CLEARANCE],
+                colors=["tan"], alpha=0.8)
+    ax.contour(gx, gy, floor, levels=[LAND_CLEARANCE], colors=["saddlebrown"], linewidths=0.8)
+    ax.fill([], [], color="tan", alpha=0.8, label="land")
 
 
 def _paths(ax: Any, trajectories: Sequence[Trajectory], i: int, j: int) -> None:
@@ -256,7 +259,7 @@ def plot_trajectory(trajectories: Trajectory | Sequence[Trajectory],
     ``environment``: zones (grown by their margins) as discs in the plan view and as
     their x-z sections in the profile; every constraint's outline (an operating area, an
     acoustic node's range) dashed in the plan view; land (where the floor ``h -
-    min_altitude`` is above the surface) filled in the plan view; the seabed depth under
+    min_altitude`` is within 0.5 m of the surface) filled in the plan view; the seabed depth under
     the first path,
     filled, in the profile; current arrows at the first path's mean depth and start time in the plan
     view.

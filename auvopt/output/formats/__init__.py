@@ -10,6 +10,8 @@
 :func:`export` writes any of them by name. GeoJSON, KML and the QGroundControl files are map
 formats: they need the geographic origin of the plane
 (:class:`~auvopt.environment.geo.GeoFrame`); MOOS-IvP and ROS stay in local metres.
+GeoJSON and KML also draw the land of an environment
+(:mod:`~auvopt.output.formats.land`).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import IO
 
 from auvopt.constraints import Constraint
+from auvopt.environment import Environment
 from auvopt.errors import InvalidInput
 from auvopt.output.files import write_text
 from auvopt.output.formats.common import Origin, Start, need_origin
@@ -61,20 +64,22 @@ def check_format(fmt: str, origin: Origin | None) -> None:
 def render(traj: Trajectory, format: str, *, origin: Origin | None = None,
            start: Start | None = None, dt: float | None = None,
            tolerance: float | None = None,
-           constraints: Sequence[Constraint] | None = None) -> str:
+           constraints: Sequence[Constraint] | None = None,
+           environment: Environment | None = None) -> str:
     """The text of :func:`export`, not written anywhere."""
     check_format(format, origin)
-    if constraints and format in ("geojson", "kml"):
+    if format in ("geojson", "kml"):
         writer = to_geojson if format == "geojson" else to_kml
         return writer(traj, origin, dt=dt, tolerance=tolerance, start=start,
-                      constraints=constraints)
+                      constraints=constraints, environment=environment)
     return FORMATS[format](traj, origin, start, dt, tolerance)
 
 
 def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
            origin: Origin | None = None, start: Start | None = None,
            dt: float | None = None, tolerance: float | None = None,
-           constraints: Sequence[Constraint] | None = None) -> str:
+           constraints: Sequence[Constraint] | None = None,
+           environment: Environment | None = None) -> str:
     """Write the trajectory in a mission format.
 
     Parameters
@@ -100,6 +105,12 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
     constraints : sequence of Constraint, optional
         GeoJSON and KML draw their outlines (an operating area, an acoustic node's range);
         the other formats carry none.
+    environment : Environment, optional
+        GeoJSON and KML draw its land, where the seabed reaches the surface: polygons of
+        the contour of the floor ``h - min_altitude`` at ``LAND_CLEARANCE`` (0.5 m)
+        round the track (:func:`~auvopt.output.formats.land.land_polygons`). Land needs
+        ``contourpy`` (installed with matplotlib, ``pip install 'auvopt[plot]'``):
+        without it, it is left out. The other formats ignore the environment.
 
     Returns
     -------
@@ -134,4 +145,5 @@ def export(traj: Trajectory, path_or_stream: PathOrFile | None, format: str, *,
     'QGC WPL 110'
     """
     return write_text(render(traj, format, origin=origin, start=start, dt=dt,
-                             tolerance=tolerance, constraints=constraints), path_or_stream)
+                             tolerance=tolerance, constraints=constraints,
+                             environment=environment), path_or_stream)

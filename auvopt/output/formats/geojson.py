@@ -8,6 +8,10 @@ per waypoint of the trajectory. Positions are ``[longitude, latitude, elevation]
 height above the ellipsoid: here it is relative to the sea surface (the geoid), as a
 depth is. Numbers are written at full precision, so the points project back onto the
 plane to well below a micrometre.
+
+With an environment whose seabed reaches the surface, land follows as one feature
+(``kind`` ``"land"``), a ``Polygon`` or ``MultiPolygon`` at the surface
+(:func:`~auvopt.output.formats.land.land_polygons`; none without ``contourpy``).
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from datetime import datetime
 from typing import Any
 
 from auvopt.constraints import Constraint
+from auvopt.environment import Environment
 from auvopt.environment.geo import GeoFrame
 from auvopt.output.formats.common import (
     Origin,
@@ -27,6 +32,7 @@ from auvopt.output.formats.common import (
     iso_time,
     map_inputs,
 )
+from auvopt.output.formats.land import LandPolygon, land_polygons
 from auvopt.trajectory import Trajectory
 
 __all__ = ["geojson_document", "to_geojson"]
@@ -52,9 +58,21 @@ def _marks(traj: Trajectory, frame: GeoFrame, epoch: datetime | None) -> list[di
     return out
 
 
+def _land(polygons: list[LandPolygon]) -> list[dict[str, Any]]:
+    """The land as one Polygon or MultiPolygon feature at the surface (none without)."""
+    if not polygons:
+        return []
+    coords = [[[[lon, lat, 0.0] for lon, lat in ring] for ring in poly] for poly in polygons]
+    geometry = ({"type": "Polygon", "coordinates": coords[0]} if len(coords) == 1
+                else {"type": "MultiPolygon", "coordinates": coords})
+    return [{"type": "Feature", "properties": {"name": "land", "kind": "land"},
+             "geometry": geometry}]
+
+
 def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
                      tolerance: float | None = None, start: Start | None = None,
-                     constraints: Sequence[Constraint] | None = None) -> dict[str, Any]:
+                     constraints: Sequence[Constraint] | None = None,
+                     environment: Environment | None = None) -> dict[str, Any]:
     """The GeoJSON FeatureCollection as a dict (see :func:`to_geojson`)."""
     frame, epoch, samples, info = map_inputs(traj, origin, "GeoJSON", dt=dt,
                                              tolerance=tolerance, start=start)
@@ -67,7 +85,8 @@ def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | Non
                 *_marks(samples.trajectory, frame, epoch),
                 *({"type": "Feature", "properties": {"name": label, "kind": "constraint"},
                    "geometry": {"type": "LineString", "coordinates": [list(p) for p in line]}}
-                  for label, line in constraint_lines(frame, constraints))]
+                  for label, line in constraint_lines(frame, constraints)),
+                *_land(land_polygons(environment, frame, samples.points))]
     # "properties" and "origin" at the top are foreign members (RFC 7946 §6.1)
     return {"type": "FeatureCollection", "properties": info,
             "origin": {"lat": frame.lat0, "lon": frame.lon0}, "features": features}
@@ -75,7 +94,8 @@ def geojson_document(traj: Trajectory, origin: Origin | None, *, dt: float | Non
 
 def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
                tolerance: float | None = None, start: Start | None = None,
-               constraints: Sequence[Constraint] | None = None) -> str:
+               constraints: Sequence[Constraint] | None = None,
+               environment: Environment | None = None) -> str:
     """The trajectory as a GeoJSON FeatureCollection (RFC 7946).
 
     Parameters
@@ -94,6 +114,12 @@ def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = No
     constraints : sequence of Constraint, optional
         Drawn as ``LineString`` features (``name`` the constraint's label, ``kind``
         ``"constraint"``) of their outlines at the surface.
+    environment : Environment, optional
+        Where its seabed reaches the surface, the land is drawn as one feature (``name``
+        and ``kind`` ``"land"``): a ``Polygon`` or ``MultiPolygon`` at elevation 0, lakes
+        as holes (:func:`~auvopt.output.formats.land.land_polygons`: the contour of the
+        floor at ``LAND_CLEARANCE`` round the track; left out when ``contourpy`` is
+        not installed).
 
     Returns
     -------
@@ -111,5 +137,5 @@ def to_geojson(traj: Trajectory, origin: Origin | None, *, dt: float | None = No
         bad ``dt``, ``tolerance`` or ``start``.
     """
     doc = geojson_document(traj, origin, dt=dt, tolerance=tolerance, start=start,
-                           constraints=constraints)
+                           constraints=constraints, environment=environment)
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"

@@ -13,6 +13,11 @@ with the surface made transparent or from below.
 
 With a start epoch the waypoints carry a ``<TimeStamp>`` and the track a ``<TimeSpan>``
 (UTC, ISO 8601), so Google Earth's time slider plays the mission.
+
+With an environment whose seabed reaches the surface, a ``Folder`` ``land`` holds one
+``Placemark`` per piece of land, a ``Polygon`` (lakes as ``innerBoundaryIs``) clamped to
+the ground (:func:`~auvopt.output.formats.land.land_polygons`; none without
+``contourpy``).
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from datetime import datetime
 from typing import Any
 
 from auvopt.constraints import Constraint
+from auvopt.environment import Environment
 from auvopt.environment.geo import GeoFrame
 from auvopt.output.formats.common import (
     Origin,
@@ -32,6 +38,7 @@ from auvopt.output.formats.common import (
     iso_time,
     map_inputs,
 )
+from auvopt.output.formats.land import LandPolygon, land_polygons
 from auvopt.trajectory import Trajectory
 
 __all__ = ["KML_NAMESPACE", "to_kml"]
@@ -87,9 +94,40 @@ def _marks(folder: ET.Element, traj: Trajectory, frame: GeoFrame,
         _geometry(mark, "Point", _coordinates(frame, points[k:k + 1]))
 
 
+def _constraints(doc: ET.Element, frame: GeoFrame,
+                 constraints: Sequence[Constraint] | None) -> None:
+    """A Folder ``constraints`` of their outlines at the surface (none without)."""
+    lines = constraint_lines(frame, constraints)
+    if not lines:
+        return
+    drawn = _sub(doc, "Folder")
+    _sub(drawn, "name", "constraints")
+    for label, coords in lines:
+        mark = _sub(drawn, "Placemark")
+        _sub(mark, "name", label)
+        _geometry(mark, "LineString", " ".join(f"{lon!r},{lat!r},0" for lon, lat, _ in coords))
+
+
+def _land(doc: ET.Element, polygons: list[LandPolygon]) -> None:
+    """A Folder ``land`` of one Polygon Placemark per piece of land (none without)."""
+    if not polygons:
+        return
+    folder = _sub(doc, "Folder")
+    _sub(folder, "name", "land")
+    for k, rings in enumerate(polygons):
+        mark = _sub(folder, "Placemark")
+        _sub(mark, "name", f"land {k}")
+        shape = _sub(mark, "Polygon")
+        for i, ring in enumerate(rings):
+            boundary = _sub(shape, "outerBoundaryIs" if i == 0 else "innerBoundaryIs")
+            _sub(_sub(boundary, "LinearRing"), "coordinates",
+                 " ".join(f"{lon!r},{lat!r},0" for lon, lat in ring))
+
+
 def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
            tolerance: float | None = None, start: Start | None = None,
-           constraints: Sequence[Constraint] | None = None) -> str:
+           constraints: Sequence[Constraint] | None = None,
+           environment: Environment | None = None) -> str:
     """The trajectory as a KML 2.2 document.
 
     Parameters
@@ -107,6 +145,12 @@ def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
     constraints : sequence of Constraint, optional
         Their outlines, as ``LineString`` Placemarks (named after the constraint, at the
         surface) in a ``constraints`` Folder.
+    environment : Environment, optional
+        Where its seabed reaches the surface, the land: a ``land`` Folder of ``Polygon``
+        Placemarks (lakes as inner boundaries), clamped to the ground
+        (:func:`~auvopt.output.formats.land.land_polygons`: the contour of the floor at
+        ``LAND_CLEARANCE`` round the track; left out when ``contourpy`` is not
+        installed).
 
     Returns
     -------
@@ -138,14 +182,7 @@ def to_kml(traj: Trajectory, origin: Origin | None, *, dt: float | None = None,
     folder = _sub(doc, "Folder")
     _sub(folder, "name", "waypoints")
     _marks(folder, samples.trajectory, frame, epoch)
-    lines = constraint_lines(frame, constraints)
-    if lines:
-        drawn = _sub(doc, "Folder")
-        _sub(drawn, "name", "constraints")
-        for label, coords in lines:
-            mark = _sub(drawn, "Placemark")
-            _sub(mark, "name", label)
-            _geometry(mark, "LineString",
-                      " ".join(f"{lon!r},{lat!r},0" for lon, lat, _ in coords))
+    _constraints(doc, frame, constraints)
+    _land(doc, land_polygons(environment, frame, samples.points))
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
