@@ -73,6 +73,7 @@ nitpick_ignore = [
     # private bases and type variables that show-inheritance names
     ("py:class", "auvopt.environment._base.Keyed"),
     ("py:obj", "auvopt.studies.engines.R_co"),
+    ("py:obj", "auvopt.verify.kinds.P"),
     # a private constant named in auvopt/environment/netcdf.py
     ("py:data", "NOT_NETCDF"),
 ]

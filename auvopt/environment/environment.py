@@ -104,7 +104,7 @@ class Environment(Keyed):
 
     @property
     def reaches_surface(self) -> bool:
-        """Whether the floor ``h - min_altitude`` comes within :data:`LAND_CLEARANCE` of the
+        """Whether the floor ``h - min_altitude`` comes within ``LAND_CLEARANCE`` (0.5 m) of the
         surface somewhere (land, or water too shallow to pass over): from the seabed's
         :attr:`~auvopt.environment.Seabed.shallowest`; False when it cannot say."""
         low = None if self.seabed is None else self.seabed.shallowest

@@ -381,10 +381,10 @@ def land_proof(env: Environment, xy: ArrayLike) -> LandProof | None:
     land, or None (no proof: a path may exist, or the seabed is not gridded).
 
     Only for a :class:`~auvopt.environment.GriddedSeabed` of at most
-    :data:`PROOF_CELLS` cells. The vehicle flies at depths ``z >= 0``, so it needs
+    ``PROOF_CELLS`` cells. The vehicle flies at depths ``z >= 0``, so it needs
     ``h(x, y) - min_altitude >= 0`` wherever it goes (to the verifier's ``1e-6`` m). On
     each knot cell of the B-spline the depth is at most the cell's largest coefficient
-    (:func:`_cell_bounds`); a cell whose bound is below ``min_altitude`` is blocked on
+    (``_cell_bounds``); a cell whose bound is below ``min_altitude`` is blocked on
     the whole closed cell. Outside the grid box the seabed repeats its edge values, so
     the box is ringed by cells as blocked as the edge cells they extend. A continuous path
     passes from cell to cell through shared points, so it stays in one 8-connected

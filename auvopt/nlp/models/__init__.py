@@ -20,7 +20,7 @@ MODELS: dict[Kind, KindModel] = {
     Kind.GLIDER: GliderModel(),
 }
 """The model of each kind, as registered (for a torpedo: without the turn-radius
-constraints, which :meth:`~auvopt.nlp.models.base.KindModel.for_vehicle` adds)."""
+constraints, which ``KindModel.for_vehicle`` adds)."""
 
 
 def model_for(vehicle: Vehicle) -> KindModel:
