@@ -4,7 +4,8 @@ Seeded random missions (``--n``, default 10,000): every bundled vehicle (Typhoon
 MARTA, Remus, SeaGlider; a Remus also with a minimum speed and a turn radius), every
 objective (energy, time, weighted), in still water, a uniform current, a gridded
 current (a double gyre sampled on a grid), over a flat seabed or a seamount with a
-minimum altitude, around a no-go cylinder, and with the constraints of
+minimum altitude, across an island (a seamount that breaks the surface on the first
+leg), around a no-go cylinder, and with the constraints of
 ``docs/constraints.md`` (an operating area that holds the mission, an acoustic range
 to a buoy during a window). Legs get 1.3-4x their fastest time by the rule-based
 plan's bound (the glider 1.1-1.5x), so most missions can be flown and some cannot.
@@ -53,7 +54,8 @@ from _common import (
 
 VEHICLES = ("typhoon", "marta", "remus", "remus-turning", "seaglider")
 OBJECTIVES = ("energy", "energy", "time", "weighted")
-ENVIRONMENTS = ("still", "uniform", "gridded", "seabed", "seamount", "zone", "area", "range")
+ENVIRONMENTS = ("still", "uniform", "gridded", "seabed", "seamount", "island", "zone", "area",
+                "range")
 OUTCOMES = ("verified", "fallback", "infeasible", "solver_error", "over_time", "crash",
             "unverified", "proofless")
 
@@ -129,6 +131,12 @@ def _environment(spec: dict[str, Any], wps: list[Any]) -> tuple[Any, list[Any]]:
         mount = auvopt.Seamount(depth=deep, height=0.5 * deep, x0=float(mid[0]),
                                 y0=float(mid[1]), radius=40.0)
         return auvopt.Environment(seabed=mount, min_altitude=2.0), []
+    if kind == "island":  # land across the first leg: routed round, or proven in the way
+        mid = pts[:2, :2].mean(axis=0)
+        deep = float(pts[:, 2].max()) + 30.0
+        isle = auvopt.Seamount(depth=deep, height=deep + 10.0, x0=float(mid[0]),
+                               y0=float(mid[1]) + 2.0, radius=15.0)
+        return auvopt.Environment(seabed=isle, min_altitude=2.0), []
     if kind == "zone":
         mid = pts[:2, :2].mean(axis=0)
         return auvopt.Environment(zones=(auvopt.Cylinder(float(mid[0]) + 3.0,
