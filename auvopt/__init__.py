@@ -16,7 +16,13 @@ import warnings
 
 from auvopt.analysis.endurance import Endurance, endurance
 from auvopt.baseline import check_path
-from auvopt.constraints import AcousticLink, AcousticRange, Constraint, OperatingArea
+from auvopt.constraints import (
+    AcousticLink,
+    AcousticRange,
+    Constraint,
+    OperatingArea,
+    Separation,
+)
 from auvopt.environment import (
     Cylinder,
     DepthProfileCurrent,
@@ -45,6 +51,7 @@ from auvopt.errors import (
 from auvopt.nlp.options import Objective, PlanOptions
 from auvopt.nlp.planner import Planner, PlanWarning, plan, replan
 from auvopt.nlp.state import VehicleState
+from auvopt.nlp.team import TeamPlan, plan_team
 from auvopt.output.thinning import thin
 from auvopt.studies import (
     ClosedLoopResult,
@@ -98,12 +105,14 @@ __all__ = [
     "Planner",
     "RankineVortex",
     "Seamount",
+    "Separation",
     "ShearCurrent",
     "SolverError",
     "SolverStats",
     "Sphere",
     "Status",
     "StudyResult",
+    "TeamPlan",
     "TorpedoParams",
     "TradeoffResult",
     "Trajectory",
@@ -122,6 +131,7 @@ __all__ = [
     "load_ocean",
     "load_vehicle",
     "plan",
+    "plan_team",
     "replan",
     "study",
     "thin",

@@ -133,7 +133,7 @@ NLP_LAYERS: list[set[str]] = [
     {"acceptance"},
     {"outcome", "replan"},
     {"planner"},
-    {"sweep"},
+    {"sweep", "team"},
 ]
 
 

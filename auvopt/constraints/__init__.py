@@ -3,7 +3,8 @@
 :class:`Constraint` is the public base type (a CasADi form the planner enforces, an exact
 numpy clearance the verifier checks); the library's own are :class:`OperatingArea` (a
 convex polygon and a depth band), :class:`AcousticRange` (within range of a node) and
-:class:`AcousticLink` (a Thorp link budget to a node, :func:`transmission_loss`).
+:class:`AcousticLink` (a Thorp link budget to a node, :func:`transmission_loss`) and
+:class:`Separation` (keep clear of a node: another vehicle, a ship).
 """
 
 from auvopt.constraints.acoustic import (
@@ -14,12 +15,16 @@ from auvopt.constraints.acoustic import (
 )
 from auvopt.constraints.area import OperatingArea
 from auvopt.constraints.base import Constraint, check_constraints, clearance_matrix
+from auvopt.constraints.node import NodeConstraint
+from auvopt.constraints.separation import Separation
 
 __all__ = [
     "AcousticLink",
     "AcousticRange",
     "Constraint",
+    "NodeConstraint",
     "OperatingArea",
+    "Separation",
     "check_constraints",
     "clearance_matrix",
     "thorp_absorption",
