@@ -31,7 +31,7 @@ import numpy as np
 from auvopt.constraints import AcousticRange, Constraint
 from auvopt.constraints.separation import Separation
 from auvopt.environment import Environment
-from auvopt.errors import InfeasibleMission, InvalidInput, SolverError
+from auvopt.errors import InfeasibleMission, InvalidInput, SolverError, VerificationError
 from auvopt.mission import validate_mission
 from auvopt.nlp.planner import plan
 from auvopt.trajectory import Trajectory
@@ -190,7 +190,8 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
     Returns
     -------
     TeamPlan
-        The verified plans; :func:`check_team` passes them.
+        The verified plans; :func:`check_team` passes them (it is run before they are
+        returned).
 
     Raises
     ------
@@ -202,6 +203,9 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
     SolverError
         A member found no plan against the earlier members' plans (no proof: they could
         have gone elsewhere).
+    VerificationError
+        The final check of :func:`check_team` fails (a bug: each plan was verified
+        against the earlier ones).
     """
     team = _members(members)
     d, lk = _separation(separation), _links(links, len(team))
@@ -220,7 +224,16 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
                               "planning keeps the earlier plans fixed)") from err
         except SolverError as err:
             raise SolverError(f"member {k} ({vehicle.name}): {err}") from err
-    return TeamPlan(tuple(done), d, lk)
+    out = TeamPlan(tuple(done), d, lk)
+    # every member against all the others' final plans: the team's own check
+    failed = [(k, r) for k, r in enumerate(check_team(
+        members, out, environment=environment, objective=objective,
+        constraints=constraints)) if not r.passed]
+    if failed:
+        k, report = failed[0]
+        raise VerificationError(f"member {k} of the team fails its check against the "
+                                f"others' plans: {report.violations[0]}")
+    return out
 
 
 def check_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], result: TeamPlan, *,
