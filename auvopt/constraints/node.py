@@ -122,7 +122,7 @@ class NodeConstraint(Constraint):
         or ``(n, 3)``.
     during : (t0, t1) or None
         Only in this window of mission time [s], ends included (``t0 <= t1``); always
-        when None (:attr:`breakpoints` are its ends).
+        when None (its ends are the ``breakpoints``).
     name : str
         Label in violations and plots.
     """
@@ -207,7 +207,7 @@ class NodeConstraint(Constraint):
 
     @property
     def key(self) -> tuple[Any, ...]:
-        """A fixed node: its content key (:meth:`_content_key`); else the object itself."""
+        """A fixed node: its content key (``_content_key``); else the object itself."""
         if self._point is None:
             return super().key
         return self._content_key(self._point)

@@ -83,7 +83,7 @@ class Separation(NodeConstraint):
     def repair(self, points: FloatArray, times: FloatArray
                ) -> tuple[FloatArray, NDArray[np.bool_]]:
         """The guess's nodes inside the window and closer than ``D`` pushed straight away
-        from the node to :data:`REPAIR_FACTOR` ``D`` (sideways, horizontally, when they sit
+        from the node to ``REPAIR_FACTOR`` (1.1) ``D`` (sideways, horizontally, when they sit
         on it); active: the nodes inside the window."""
         pts = np.array(points, dtype=np.float64).reshape(-1, 3)
         active = ~self._outside(times, len(pts))

@@ -7,8 +7,8 @@ others' (``docs/teams.md``).
 final plan and an :class:`~auvopt.constraints.AcousticRange` of ``max_range`` to every
 earlier member it shares a link with. Earlier plans do not move, so every pairwise
 condition is enforced on the later member of the pair against the earlier one's final
-trajectory, and :func:`check_team` tests it again on the final set. Each member's
-energy is then at least its own unconstrained optimum; the team's is not a joint
+trajectory, and :func:`~auvopt.nlp.team.check_team` tests it again on the final set.
+Each member's energy is then at least its own unconstrained optimum; the team's is not a joint
 optimum (the earlier members do not yield).
 
 Verdicts: a member's own :class:`~auvopt.errors.InfeasibleMission` (its mission alone)
@@ -151,8 +151,8 @@ def _pinned_error(i: int, j: int, w: Waypoint, d: float, limit: str, bound: floa
 def team_constraints(k: int, done: Sequence[Trajectory], separation: float,
                      links: tuple[Link, ...]) -> list[Constraint]:
     """Member ``k``'s conditions against the final plans ``done`` of members ``0..k-1``
-    (for :func:`check_team`, against every other member's plan: pass them all and the
-    index of each)."""
+    (for :func:`~auvopt.nlp.team.check_team`, against every other member's plan: pass
+    them all and the index of each)."""
     out: list[Constraint] = []
     for i, other in enumerate(done):
         if i == k:
@@ -190,8 +190,8 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
     Returns
     -------
     TeamPlan
-        The verified plans; :func:`check_team` passes them (it is run before they are
-        returned).
+        The verified plans; :func:`~auvopt.nlp.team.check_team` passes them (it is run
+        before they are returned).
 
     Raises
     ------
@@ -204,8 +204,8 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
         A member found no plan against the earlier members' plans (no proof: they could
         have gone elsewhere).
     VerificationError
-        The final check of :func:`check_team` fails (a bug: each plan was verified
-        against the earlier ones).
+        The final check of :func:`~auvopt.nlp.team.check_team` fails (a bug: each plan
+        was verified against the earlier ones).
     """
     team = _members(members)
     d, lk = _separation(separation), _links(links, len(team))
