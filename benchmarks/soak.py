@@ -22,22 +22,27 @@ proofless (an ``InfeasibleMission`` without "proof" or a limit in its message). 
 promise is 0 crashes, 0 unverified and 0 proofless verdicts.
 
 Usage: ``python benchmarks/soak.py [--n 10000] [--seed 0] [--workers 2]
-[--engine dask|processes] [--scheduler ADDRESS] [--max-wall-time 30] [--out DIR]``.
-Prints the counts per vehicle and in all, writes ``soak.csv`` (one row per mission),
-``soak.json`` and ``soak.txt`` to ``--out``.
+[--engine dask|processes] [--scheduler ADDRESS] [--max-wall-time 30] [--out DIR]
+[--resume]``. Each mission's row is appended to ``soak.csv`` in ``--out`` as it finishes
+(with the revision it ran at), so a run that is stopped keeps what it did; ``--resume``
+runs only the missions of the seed that file does not hold yet. At the end it prints the
+counts per vehicle and in all (over every row of the seed in the file) and writes
+``soak.json`` and ``soak.txt``.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import math
 import time
 import traceback
 import warnings
 from collections import Counter
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
 from _common import (
@@ -48,7 +53,6 @@ from _common import (
     loadavg,
     machine,
     machine_line,
-    write_csv,
     write_json,
 )
 
@@ -58,6 +62,9 @@ ENVIRONMENTS = ("still", "uniform", "gridded", "seabed", "seamount", "island", "
                 "range")
 OUTCOMES = ("verified", "fallback", "infeasible", "solver_error", "over_time", "crash",
             "unverified", "proofless")
+#: the columns of ``soak.csv``
+FIELDS = ("seed", "k", "vehicle", "objective", "environment", "legs", "outcome", "status",
+          "seconds", "energy", "revision", "detail")
 
 
 def mission_spec(k: int, seed: int) -> dict[str, Any]:
@@ -201,11 +208,15 @@ def run_mission(spec: dict[str, Any], max_wall_time: float) -> dict[str, Any]:
     return row
 
 
-def _run_all(specs: list[dict[str, Any]], args: argparse.Namespace) -> list[dict[str, Any]]:
+def _finished(specs: list[dict[str, Any]], args: argparse.Namespace
+              ) -> Iterator[dict[str, Any]]:
+    """The missions' rows as they finish, on the engine of ``args``."""
     if args.engine == "processes":
         with ProcessPoolExecutor(args.workers) as pool:
-            return list(pool.map(run_mission, specs, [args.max_wall_time] * len(specs),
-                                 chunksize=8))
+            jobs = [pool.submit(run_mission, s, args.max_wall_time) for s in specs]
+            for job in as_completed(jobs):
+                yield job.result()
+        return
     import distributed
 
     cluster = None
@@ -217,11 +228,36 @@ def _run_all(specs: list[dict[str, Any]], args: argparse.Namespace) -> list[dict
         client = distributed.Client(cluster)
     try:
         futures = client.map(run_mission, specs, [args.max_wall_time] * len(specs), pure=False)
-        return list(client.gather(futures))
+        for future in distributed.as_completed(futures):
+            yield future.result()
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _done(path: Path, seed: int) -> list[dict[str, Any]]:
+    """The rows of ``seed`` already in ``path`` (none when it does not exist)."""
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["seed"] == str(seed)]
+    for r in rows:
+        r["k"], r["seconds"] = int(r["k"]), float(r["seconds"])
+    return rows
+
+
+def _appender(fh: TextIO, fresh: bool) -> Callable[[dict[str, Any]], None]:
+    """A function that appends one row to the open ``soak.csv`` and flushes it (the
+    header first when ``fresh``), so that a stopped run keeps its rows."""
+    wr = csv.DictWriter(fh, fieldnames=list(FIELDS))
+    if fresh:
+        wr.writeheader()
+
+    def append(row: dict[str, Any]) -> None:
+        wr.writerow(row)
+        fh.flush()
+    return append
 
 
 def _counts(rows: list[dict[str, Any]], label: str) -> dict[str, Any]:
@@ -241,25 +277,37 @@ def main() -> None:
     ap.add_argument("--scheduler", help="address of a running Dask scheduler")
     ap.add_argument("--max-wall-time", type=float, default=30.0)
     ap.add_argument("--out", type=Path, default=RESULTS)
+    ap.add_argument("--resume", action="store_true",
+                    help="run only the missions of --seed that soak.csv in --out lacks")
     args = ap.parse_args()
     say, start, t0 = Text(), loadavg(), time.perf_counter()
-    specs = [mission_spec(k, args.seed) for k in range(args.n)]
-    rows = sorted(_run_all(specs, args), key=lambda r: r["k"])
-    meta = machine(start, git_revision())
+    path, revision = args.out / "soak.csv", git_revision()
+    rows = _done(path, args.seed) if args.resume else []
+    have = {r["k"] for r in rows}
+    specs = [mission_spec(k, args.seed) for k in range(args.n) if k not in have]
+    fresh = not (args.resume and path.exists())
+    args.out.mkdir(parents=True, exist_ok=True)
+    with open(path, "w" if fresh else "a", newline="") as fh:
+        append = _appender(fh, fresh)
+        for row in _finished(specs, args):
+            row |= {"seed": args.seed, "revision": revision}
+            append(row)
+            rows.append(row)
+    rows = sorted((r for r in rows if r["k"] < args.n), key=lambda r: r["k"])
+    meta = machine(start, revision)
     summary = [_counts([r for r in rows if r["vehicle"] == v], v) for v in VEHICLES]
     summary.append(_counts(rows, "all"))
     say(machine_line(meta))
-    say(f"soak: {args.n} missions (seed {args.seed}), engine {args.engine}, "
-        f"{args.workers} workers, max_wall_time {args.max_wall_time:g} s, "
-        f"{time.perf_counter() - t0:.0f} s")
+    revisions = sorted({str(r["revision"]) for r in rows})
+    say(f"soak: {len(rows)} missions (seed {args.seed}; {len(specs)} run now), engine "
+        f"{args.engine}, {args.workers} workers, max_wall_time {args.max_wall_time:g} s, "
+        f"{time.perf_counter() - t0:.0f} s; revisions {', '.join(revisions)}")
     say(dict_table(summary, list(summary[0])))
     for r in rows:
         if r["outcome"] in ("crash", "unverified", "proofless", "over_time"):
             say(f"  {r['outcome']}: mission {r['k']} ({r['vehicle']}, {r['objective']}, "
                 f"{r['environment']}): {r['detail'][:200]}")
     print(str(say), end="")
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_csv(args.out / "soak.csv", rows)
     write_json(args.out / "soak.json", {"machine": meta, "args": vars(args) | {
         "out": str(args.out)}, "summary": summary})
     (args.out / "soak.txt").write_text(str(say))
