@@ -15,6 +15,7 @@ and the proof that none exists (``docs/environment.md`` §4.1).
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,6 +46,11 @@ PROOF_CELLS = 4_000_000
 PROOF_TOL = 1e-6
 
 BoolArray = NDArray[np.bool_]
+
+#: each gridded seabed's cell bounds, computed once: ``plan`` proves a mission before its
+#: relaxed solve and again before the full one, and sweeps and re-plans prove each call
+_BOUNDS: weakref.WeakKeyDictionary[GriddedSeabed, tuple[FloatArray, list[FloatArray]]] = (
+    weakref.WeakKeyDictionary())
 
 
 @dataclass(frozen=True)
@@ -353,7 +359,14 @@ def water_path(env: Environment, start: ArrayLike, end: ArrayLike, *,
 
 def _cell_bounds(bed: GriddedSeabed) -> tuple[FloatArray, list[FloatArray]]:
     """The largest depth of the seabed's spline on each knot cell, shape (cx, cy), and
-    each axis's cell edges.
+    each axis's cell edges (cached per seabed: a seabed is immutable)."""
+    if bed not in _BOUNDS:
+        _BOUNDS[bed] = _compute_cell_bounds(bed)
+    return _BOUNDS[bed]
+
+
+def _compute_cell_bounds(bed: GriddedSeabed) -> tuple[FloatArray, list[FloatArray]]:
+    """:func:`_cell_bounds`, computed.
 
     On a knot cell the tensor-product B-spline is a convex combination of the
     ``(p + 1)^2`` coefficients whose basis functions do not vanish there (they are

@@ -93,9 +93,19 @@ def _timed_plan(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[bool]
 def sawtooth_for(vehicle: Vehicle, wps: Sequence[Waypoint], fixed: Sequence[bool],
                  environment: Environment | None, counts: Sequence[int | None] | None
                  ) -> BaselinePlan | None:
-    """The saw-tooth guess of a glider's mission (see the module docstring), or None."""
-    return _timed_plan(vehicle, wps, fixed, transit_durations(vehicle, wps, environment),
-                       lambda timed: sawtooth_trajectory(vehicle, timed, counts, environment),
+    """The saw-tooth guess of a glider's mission (see the module docstring), or None.
+
+    Its turning depths keep above the floor under each straight leg. Where that leaves
+    no depth band (land or high ground across a leg), the guess is the still-water
+    saw-tooth, checked against the real environment (so no fallback) and then routed and
+    lifted like any other guess (:mod:`auvopt.nlp.guess_env`).
+    """
+    shortest = transit_durations(vehicle, wps, environment)
+    terrain = environment
+    if shortest is None and environment is not None and environment.seabed is not None:
+        shortest, terrain = transit_durations(vehicle, wps, None), None
+    return _timed_plan(vehicle, wps, fixed, shortest,
+                       lambda timed: sawtooth_trajectory(vehicle, timed, counts, terrain),
                        environment, "sawtooth")
 
 

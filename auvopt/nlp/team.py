@@ -226,9 +226,8 @@ def plan_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], *,
             raise SolverError(f"member {k} ({vehicle.name}): {err}") from err
     out = TeamPlan(tuple(done), d, lk)
     # every member against all the others' final plans: the team's own check
-    failed = [(k, r) for k, r in enumerate(check_team(
-        members, out, environment=environment, objective=objective,
-        constraints=constraints)) if not r.passed]
+    failed = [(k, r) for k, r in enumerate(_check_members(
+        team, out, environment, objective, constraints)) if not r.passed]
     if failed:
         k, report = failed[0]
         raise VerificationError(f"member {k} of the team fails its check against the "
@@ -248,6 +247,13 @@ def check_team(members: Sequence[tuple[Vehicle, Sequence[Waypoint]]], result: Te
     team = _members(members)
     if len(team) != len(result.trajectories):
         raise InvalidInput(f"{len(team)} members but {len(result.trajectories)} plans")
+    return _check_members(team, result, environment, objective, constraints)
+
+
+def _check_members(team: list[Member], result: TeamPlan, environment: Environment | None,
+                   objective: str, constraints: Sequence[Constraint] | None
+                   ) -> list[VerificationReport]:
+    """:func:`check_team` on members already validated (``plan_team``'s own)."""
     reports = []
     for k, ((vehicle, wps), traj) in enumerate(zip(team, result.trajectories)):
         mission = wps if objective == "energy" else [*wps[:-1], wps[-1].at(None)]

@@ -154,3 +154,25 @@ def test_mission_without_land_never_meets_the_water_path(monkeypatch: pytest.Mon
     monkeypatch.setattr(guess_env, "crosses_land", lambda *a, **k: False)
     again = auvopt.plan(REMUS, wps, environment=env)
     assert again.energy == pytest.approx(first.energy, rel=1e-9)
+
+
+@pytest.mark.parametrize(("objective", "wps"), [
+    ("energy", [Waypoint(0.0, -19.3, 65.5, 28.9), Waypoint(761.0, 7.8, -105.9, 4.1)]),
+    ("weighted", [Waypoint(0.0, 17.9, -25.3, 4.7), Waypoint(644.0, 104.1, 93.0, 3.7)]),
+])
+def test_glider_leg_across_an_island_is_planned(objective: str, wps: list[Waypoint]) -> None:
+    """An island (a seamount 10 m above the surface, radius 15 m) across a SeaGlider's leg
+    leaves its saw-tooth no depth band on the straight line: the still-water saw-tooth is
+    the guess, routed round like any other (before, no guess: a SolverError)."""
+    a, b = np.array(wps[0].position), np.array(wps[1].position)
+    mid = 0.5 * (a[:2] + b[:2])
+    deep = max(a[2], b[2]) + 30.0
+    env = Environment(seabed=Seamount(depth=deep, height=deep + 10.0, x0=float(mid[0]),
+                                      y0=float(mid[1]) + 2.0, radius=15.0), min_altitude=2.0)
+    glider = auvopt.load_vehicle("seaglider")
+    kw = {"time_price": 1.0} if objective == "weighted" else {}
+    traj = auvopt.plan(glider, wps, objective, environment=env, max_wall_time=60.0, **kw)
+    assert str(traj.status) in ("optimal", "acceptable")
+    asked = wps if objective == "energy" else [wps[0], wps[1].at(None)]
+    assert verify(glider, traj, asked, environment=env,
+                  allowed_pitch_jumps=traj.lumped_pitch_resets).passed
