@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import pairwise
 
 from auvopt.baseline import initial_heading
@@ -194,8 +194,33 @@ KIND_GUESSES = {Kind.HOVER: _rule_guesses, Kind.TORPEDO: _torpedo_guesses,
 
 
 def candidates(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
-               environment: Environment | None, yoyos: int | None) -> Candidates:
-    """The guesses of a mission, in the order tried (see the module docstring)."""
+               environment: Environment | None, yoyos: int | None,
+               arrival: float | None = None) -> Candidates:
+    """The guesses of a mission, in the order tried (see the module docstring).
+
+    ``arrival`` [s]: with a free last arrival (``free_last`` or no time given), first the
+    guesses built as if the mission ended then (the relaxed plan's arrival,
+    :mod:`auvopt.nlp.relaxed`), the arrival left free in each, then the others. Without
+    it a free last leg is guessed at about its fastest, and the weighted optimum can be
+    several times slower.
+    """
+    free = free_last or wps[-1].t is None
+    if arrival is None or not free or arrival <= _last_fixed(wps):
+        return _candidates(vehicle, wps, free_last, environment, yoyos)
+    timed = _candidates(vehicle, [*wps[:-1], wps[-1].at(arrival)], False, environment, yoyos)
+    rest = _candidates(vehicle, wps, free_last, environment, yoyos)
+    freed = [replace(p, fixed=[*p.fixed[:-1], False]) for p in timed.plans]
+    return Candidates(freed + rest.plans, rest.refusals)
+
+
+def _last_fixed(wps: Sequence[Waypoint]) -> float:
+    """The latest time given before the last waypoint [s]."""
+    return max(float(w.t) for w in wps[:-1] if w.t is not None)
+
+
+def _candidates(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
+                environment: Environment | None, yoyos: int | None) -> Candidates:
+    """:func:`candidates` without an arrival hint."""
     refusals: list[str] = []
     fixed = [w.t is not None for w in wps]
     if free_last:

@@ -115,9 +115,11 @@ class Planner:
 
     def prepare(self, vehicle: Vehicle, waypoints: Sequence[Waypoint],
                 objective: Objective, opts: PlanOptions,
-                environment: Environment | None = None) -> list[Prepared]:
+                environment: Environment | None = None, arrival: float | None = None
+                ) -> list[Prepared]:
         """Validate, check the proofs of infeasibility, and make every initial guess of
-        the mission ready for the NLP (:mod:`auvopt.nlp.candidates`), in the order tried.
+        the mission ready for the NLP (:mod:`auvopt.nlp.candidates`), in the order tried
+        (``arrival``: a free last arrival's guess time, there first).
 
         Raises
         ------
@@ -139,7 +141,7 @@ class Planner:
         fixed = [w.t is not None for w in wps[:-1]] + [wps[-1].t is not None and not free_last]
         check_reachable(vehicle, wps, fixed, env)
         check_battery(vehicle, wps, fixed, env)
-        found = candidates(vehicle, wps, free_last, env, opts.yoyos)
+        found = candidates(vehicle, wps, free_last, env, opts.yoyos, arrival)
         if not found.plans:
             raise SolverError(f"{vehicle.name}: no initial guess for the optimiser: "
                               + "; ".join(found.refusals))
@@ -161,18 +163,18 @@ class Planner:
         if obj is Objective.WEIGHTED and opts.time_price <= 0:
             raise InvalidInput("objective 'weighted' needs time_price > 0 [J/s]")
         env = with_constraints(environment, constraints)
-        relaxed, spent = plan_relaxed(
+        relaxed = plan_relaxed(
             lambda free, wall: self.plan(vehicle, waypoints, obj, free,
                                          **{**options, "max_wall_time": wall}),
             vehicle, waypoints, env, opts, free_last=obj is not Objective.ENERGY)
-        if relaxed is not None:
-            return relaxed
-        deadline = time.monotonic() + opts.max_wall_time - spent
+        if relaxed.result is not None:
+            return relaxed.result
+        deadline = time.monotonic() + opts.max_wall_time - relaxed.spent
         prepared: dict[PlanOptions, list[Prepared]] = {}  # the guesses once per option set
 
         def prep(o: PlanOptions) -> list[Prepared]:
             if o not in prepared:
-                prepared[o] = self.prepare(vehicle, waypoints, obj, o, env)
+                prepared[o] = self.prepare(vehicle, waypoints, obj, o, env, relaxed.arrival)
             return prepared[o]
 
         try:

@@ -3,6 +3,8 @@ solve without their rows only when it passes verify in the full environment."""
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 import auvopt
@@ -53,3 +55,24 @@ def test_a_free_last_arrival_keeps_the_relaxed_result(remus: auvopt.Vehicle,
     assert abs(traj.duration - float(REMUS_LEG[-1].t)) > 1.0
     free = [REMUS_LEG[0], REMUS_LEG[1].at(None)]
     assert verify(remus, traj, free, constraints=[area]).passed
+
+
+def test_a_zone_in_the_way_of_a_free_arrival_is_planned_from_the_relaxed_timing(
+        remus: auvopt.Vehicle) -> None:
+    """A 6 m no-go cylinder 3 m off a 128.5 m Remus leg, objective weighted (1 J/s): the
+    relaxed optimum flies through it. The full solve starts from guesses timed to the
+    relaxed arrival; its objective ``E + p T`` is within 1 % of the still-water closed
+    form ``min_T k d^3 / T^2 + p T = 1.5 (2 k d^3)^(1/3) p^(2/3)`` (k = 45 W s^3/m^3),
+    which bounds it from below. Guessed at the fastest arrival instead, IPOPT ran out of
+    iterations and the result, found later, was 3.8 % above the bound."""
+    wps = [Waypoint(0.0, 116.67, -32.67, 17.21), Waypoint(180.14, -7.67, -18.88, 46.63)]
+    zone = auvopt.Cylinder(57.5, -25.77, radius=6.0)
+    env = Environment(zones=(zone,))
+    traj = auvopt.plan(remus, wps, "weighted", environment=env, time_price=1.0)
+    assert str(traj.status) == "optimal"
+    assert RELAXED_NOTE not in traj.message
+    free = [wps[0], wps[1].at(None)]
+    assert verify(remus, traj, free, environment=env).passed
+    d = math.dist(wps[0].position, wps[1].position)
+    bound = 1.5 * (2 * 45.0 * d**3) ** (1 / 3)
+    assert bound <= traj.energy + traj.duration <= 1.01 * bound
