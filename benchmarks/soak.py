@@ -23,9 +23,10 @@ promise is 0 crashes, 0 unverified and 0 proofless verdicts.
 
 Usage: ``python benchmarks/soak.py [--n 10000] [--seed 0] [--workers 2]
 [--engine dask|processes] [--scheduler ADDRESS] [--max-wall-time 30] [--out DIR]
-[--resume]``. Each mission's row is appended to ``soak.csv`` in ``--out`` as it finishes
-(with the revision it ran at), so a run that is stopped keeps what it did; ``--resume``
-runs only the missions of the seed that file does not hold yet. At the end it prints the
+[--resume] [--report]``. Each mission's row is appended to ``soak.csv`` in ``--out`` as
+it finishes (with the revision it ran at), so a run that is stopped keeps what it did;
+``--resume`` runs only the missions of the seed that file does not hold yet, and
+``--report`` runs none (the table of what the file holds). At the end it prints the
 counts per vehicle and in all (over every row of the seed in the file) and writes
 ``soak.json`` and ``soak.txt``.
 """
@@ -279,20 +280,25 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=RESULTS)
     ap.add_argument("--resume", action="store_true",
                     help="run only the missions of --seed that soak.csv in --out lacks")
+    ap.add_argument("--report", action="store_true",
+                    help="run nothing: the table of the rows soak.csv in --out has")
     args = ap.parse_args()
+    args.resume |= args.report
     say, start, t0 = Text(), loadavg(), time.perf_counter()
     path, revision = args.out / "soak.csv", git_revision()
     rows = _done(path, args.seed) if args.resume else []
     have = {r["k"] for r in rows}
-    specs = [mission_spec(k, args.seed) for k in range(args.n) if k not in have]
+    specs = [] if args.report else [mission_spec(k, args.seed) for k in range(args.n)
+                                    if k not in have]
     fresh = not (args.resume and path.exists())
     args.out.mkdir(parents=True, exist_ok=True)
-    with open(path, "w" if fresh else "a", newline="") as fh:
-        append = _appender(fh, fresh)
-        for row in _finished(specs, args):
-            row |= {"seed": args.seed, "revision": revision}
-            append(row)
-            rows.append(row)
+    if specs or fresh:
+        with open(path, "w" if fresh else "a", newline="") as fh:
+            append = _appender(fh, fresh)
+            for row in _finished(specs, args):
+                row |= {"seed": args.seed, "revision": revision}
+                append(row)
+                rows.append(row)
     rows = sorted((r for r in rows if r["k"] < args.n), key=lambda r: r["k"])
     meta = machine(start, revision)
     summary = [_counts([r for r in rows if r["vehicle"] == v], v) for v in VEHICLES]
