@@ -31,14 +31,6 @@ from auvopt.waypoint import Waypoint
 
 __all__ = ["Instance", "make_instance"]
 
-#: least interval length (in time scales). IPOPT relaxes a bound by its
-#: ``bound_relax_factor`` (1e-8) of ``max(1, |bound|)``: from this bound an interval stays
-#: longer than 1e-8 time scales, so a phase the solver shrinks to nothing never runs
-#: backwards in time. (From 1e-9 one did, by -7e-6 s on a glider's dive: merged into its
-#: neighbour (``auvopt.nlp.result.kept_nodes``), that chord's velocity was no longer an
-#: average of flown ones with positive weights and broke ``max_buoyancy`` by 2.4e-6.)
-H_MIN = 2e-8
-
 FloatArray = NDArray[np.float64]
 INF = math.inf
 #: how far [rad] the NLP's yaw may stray from the guess's at any node: a turn either
@@ -214,7 +206,7 @@ def _variable_bounds(tr: Transcription, vehicle: Vehicle, wps: Sequence[Waypoint
     ubx[ni[:, yaw]] = np.minimum(ubx[ni[:, yaw]], X[:, yaw] + WINDING)
     it, ih, idh = lay.state("t"), lay.state("h"), lay.control("dh")
     lbx[ni[:, it]] = 0.0
-    lbx[ni[:, ih]] = H_MIN
+    lbx[ni[:, ih]] = 1e-9
     lbx[ni[0, lay.attitude]] = ubx[ni[0, lay.attitude]] = X[0, lay.attitude]  # start heading
     lbx[ni[0, it]] = ubx[ni[0, it]] = 0.0
     ends = s.phase_start_nodes

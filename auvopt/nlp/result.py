@@ -20,7 +20,7 @@ FloatArray = NDArray[np.float64]
 
 
 #: an interval at most this long [s per s of the mission's time scale] belongs to a phase
-#: the solver shrank to nothing: its duration sits at its lower bound (``H_MIN``) and the node
+#: the solver shrank to nothing: its duration sits at its lower bound (1e-9) and the node
 #: times, within the constraint tolerance (1e-8), can even step back by about as much
 COLLAPSED = 1e-7
 

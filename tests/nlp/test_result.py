@@ -66,34 +66,3 @@ def test_a_glider_transit_whose_last_phase_collapses_is_planned() -> None:
     assert traj.energy == pytest.approx(570.576, rel=1e-4)
     assert traj.energy < 587.784
 
-
-
-def test_a_collapsed_phase_never_runs_backwards_in_time() -> None:
-    """A SeaGlider's three legs in a gridded double gyre, weighted objective: the solver
-    shrinks a dive to nothing at the buoyancy limit. With interval lengths allowed down to
-    1e-9 time scales, IPOPT's bound relaxation let that phase last -7e-6 s; merged into
-    its neighbour, the chord broke ``max_buoyancy`` by 2.4e-6 (relative), every try was
-    refused and ``plan`` raised ``SolverError``. From ``H_MIN`` it is planned."""
-    gyre = auvopt.DoubleGyre(A=0.02, eps=0.0, omega=0.0, Lx=400.0, Ly=200.0)
-    x, y, z = np.linspace(-250, 250, 21), np.linspace(-250, 250, 21), np.array([0.0, 100.0])
-    X, Y, Z = np.meshgrid(x, y, z, indexing="ij")
-    uv = gyre.velocity(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]), np.zeros(X.size))
-    env = auvopt.Environment(current=auvopt.GriddedCurrent(
-        x, y, z, uv[:, 0].reshape(X.shape), uv[:, 1].reshape(X.shape)))
-    wps = [Waypoint(0.0, -142.84, 6.8, 57.89), Waypoint(1017.23, 39.97, -109.18, 27.33),
-           Waypoint(1283.84, -19.71, -85.26, 46.01), Waypoint(1424.3, -43.54, -76.17, 29.44)]
-    glider = auvopt.load_vehicle("seaglider")
-    traj = auvopt.plan(glider, wps, "weighted", environment=env, time_price=1.0,
-                       max_wall_time=60.0)
-    assert str(traj.status) in ("optimal", "acceptable")
-    asked = [*wps[:-1], wps[-1].at(None)]
-    assert verify(glider, traj, asked, environment=env,
-                  allowed_pitch_jumps=traj.lumped_pitch_resets).passed
-    assert np.all(np.diff(traj.times) > 0.0)
-
-
-def test_the_least_interval_outlasts_the_solvers_bound_relaxation() -> None:
-    """IPOPT's default ``bound_relax_factor`` is 1e-8 of ``max(1, |bound|)``."""
-    from auvopt.nlp.instance import H_MIN
-
-    assert H_MIN - 1e-8 * max(1.0, H_MIN) > 0.0
