@@ -18,7 +18,7 @@ from typing import Any, TypeVar
 
 import casadi as ca
 
-__all__ = ["CAN_FORK", "StopAt", "call_with_limit", "remaining"]
+__all__ = ["CAN_FORK", "StopAt", "call_with_limit", "can_limit", "remaining"]
 
 T = TypeVar("T")
 
@@ -81,11 +81,17 @@ def _child(conn: Any, fn: Callable[[], Any]) -> None:  # pragma: no cover - in t
     conn.close()
 
 
+def can_limit() -> bool:
+    """Whether :func:`call_with_limit` can stop a call at its deadline here (a forked
+    child; not in a daemonic process such as a Dask worker, which may have none)."""
+    return CAN_FORK and not multiprocessing.current_process().daemon
+
+
 def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
     """``fn()`` run in a forked child process, its (picklable) result sent back; None when
     it has not returned within ``seconds`` (the child is then killed). Without fork, in a
     daemonic process, or with an infinite limit, ``fn()`` runs here."""
-    if not CAN_FORK or multiprocessing.current_process().daemon or not math.isfinite(seconds):
+    if not can_limit() or not math.isfinite(seconds):
         return fn()
     ctx = multiprocessing.get_context("fork")
     receive, send = ctx.Pipe(duplex=False)

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from auvopt.environment import Environment
+from auvopt.nlp.clock import can_limit
 from auvopt.nlp.guess import BaselinePlan
 from auvopt.nlp.guess_env import Guess
 from auvopt.nlp.models import MODELS
@@ -104,11 +105,17 @@ def other_back_end(primary: str, failures: list[str]) -> str | None:
     glider's steady glide in a double gyre: full steps of size 1e-2 under a Hessian
     regularisation of order 1, 500 times) meets an NLP whose Hessian is indefinite in
     many directions; the SQP convexifies it block by block (``docs/models.md`` §8.1)
-    and converges there."""
+    and converges there.
+
+    fatrop calls no callback, so only a forked child bounds its wall time
+    (:func:`~auvopt.nlp.clock.call_with_limit`): where none can be forked (a Dask
+    worker is a daemonic process) it is not tried, since it could run without end (a
+    Remus mission at a no-go zone ran for 1.5 h in a soak's Dask worker)."""
     other = {"ipopt": "fatrop", "fatrop": "ipopt"}.get(primary)
     if other is None:
         return None
-    if any(v in f for f in failures for v in LOCAL_VERDICTS):
+    bounded = other != "fatrop" or can_limit()
+    if bounded and any(v in f for f in failures for v in LOCAL_VERDICTS):
         return other
     if any(v in f for f in failures for v in ITERATION_LIMITS):
         return "sqp-osqp"

@@ -118,3 +118,21 @@ def test_call_with_limit_returns_or_gives_up() -> None:
 def test_max_wall_time_must_be_positive(value: object) -> None:
     with pytest.raises(auvopt.InvalidInput, match="max_wall_time"):
         auvopt.PlanOptions(max_wall_time=value)  # type: ignore[arg-type]
+
+
+def test_no_fatrop_retry_where_its_wall_time_cannot_be_bounded(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """fatrop's wall time is bounded only by a forked child: in a daemonic process (a
+    Dask worker) ``plan`` does not retry with it after IPOPT's local verdict of
+    infeasibility (it ran for 1.5 h in a soak's worker); an iteration limit still gets
+    the SQP."""
+    from auvopt.nlp import tries
+
+    local = ["the baseline guess failed: ipopt returned 'Infeasible_Problem_Detected'"]
+    both = [*local, "the far side failed: ipopt returned 'Maximum_Iterations_Exceeded'"]
+    monkeypatch.setattr(tries, "can_limit", lambda: True)
+    assert tries.other_back_end("ipopt", local) == "fatrop"
+    monkeypatch.setattr(tries, "can_limit", lambda: False)
+    assert tries.other_back_end("ipopt", local) is None
+    assert tries.other_back_end("ipopt", both) == "sqp-osqp"
+    assert tries.other_back_end("fatrop", local) == "ipopt"
