@@ -21,6 +21,16 @@ the wall-time budget (the call took longer than ``max_wall_time`` plus 30 s), cr
 proofless (an ``InfeasibleMission`` without "proof" or a limit in its message). The
 promise is 0 crashes, 0 unverified and 0 proofless verdicts.
 
+A watchdog bounds every mission: a worker whose mission is still running
+``HANG_GRACE`` seconds after its ``max_wall_time`` writes the stacks of its threads
+(``faulthandler``, which needs no GIL, so a solver stuck in C is caught too) to
+``watch/<k>.stack`` in ``--out`` and exits. The mission is counted as hung, with the
+innermost frames as its detail, and the run goes on with a new worker (Dask's nanny
+restarts it; a process pool is rebuilt). A worker that dies in any other way leaves a
+crash row with its fatal-error dump. Missions that were only waiting on the dead worker
+are run again. With ``--scheduler`` the workers must see ``--out`` (a shared file
+system) for this; without it, a death counts as a crash after three tries.
+
 Usage: ``python benchmarks/soak.py [--n 10000] [--seed 0] [--workers 2]
 [--engine dask|processes] [--scheduler ADDRESS] [--max-wall-time 30] [--out DIR]
 [--resume] [--report]``. Each mission's row is appended to ``soak.csv`` in ``--out`` as
@@ -35,13 +45,15 @@ from __future__ import annotations
 
 import argparse
 import csv
+import faulthandler
 import math
 import time
 import traceback
 import warnings
 from collections import Counter
 from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -61,8 +73,12 @@ VEHICLES = ("typhoon", "marta", "remus", "remus-turning", "seaglider")
 OBJECTIVES = ("energy", "energy", "time", "weighted")
 ENVIRONMENTS = ("still", "uniform", "gridded", "seabed", "seamount", "island", "zone", "area",
                 "range")
-OUTCOMES = ("verified", "fallback", "infeasible", "solver_error", "over_time", "crash",
-            "unverified", "proofless")
+OUTCOMES = ("verified", "fallback", "infeasible", "solver_error", "over_time", "hung",
+            "crash", "unverified", "proofless")
+#: seconds past ``max_wall_time`` after which a mission counts as hung (its worker exits)
+HANG_GRACE = 120.0
+#: runs of a mission whose worker died before it could say why, before it is a crash
+TRIES = 3
 #: the columns of ``soak.csv``
 FIELDS = ("seed", "k", "vehicle", "objective", "environment", "legs", "outcome", "status",
           "seconds", "energy", "revision", "detail")
@@ -104,12 +120,13 @@ def _timed(vehicle: Any, points: list[list[float]], slack: list[float]) -> list[
     else:
         vertical = vehicle.max_speed * math.sin(model.max_pitch)
     horizontal = vehicle.max_speed * (0.6 if isinstance(model, GliderParams) else 1.0)
-    wps = [Waypoint(0.0, *points[0])]
+    wps, t = [Waypoint(0.0, *points[0])], 0.0
     for p, s in zip(points[1:], slack):
         q = wps[-1].position
         fastest = max(math.dist(p[:2], q[:2]) / horizontal, abs(p[2] - q[2]) / vertical, 1.0)
         fastest += math.pi / vehicle.max_yaw_rate
-        wps.append(Waypoint(float(wps[-1].t) + s * fastest, *p))
+        t += s * fastest
+        wps.append(Waypoint(t, *p))
     return wps
 
 
@@ -209,32 +226,120 @@ def run_mission(spec: dict[str, Any], max_wall_time: float) -> dict[str, Any]:
     return row
 
 
-def _finished(specs: list[dict[str, Any]], args: argparse.Namespace
-              ) -> Iterator[dict[str, Any]]:
-    """The missions' rows as they finish, on the engine of ``args``."""
-    if args.engine == "processes":
+def watched_mission(spec: dict[str, Any], max_wall_time: float, watch: str
+                    ) -> dict[str, Any]:
+    """:func:`run_mission` under the watchdog (the worker's task): the stacks go to
+    ``watch/<k>.stack`` and the process exits if the mission outlives its wall time by
+    ``HANG_GRACE``; a fatal error (a segfault in a solver) is dumped there too."""
+    path = Path(watch) / f"{spec['k']}.stack"
+    with open(path, "w") as fh:
+        faulthandler.enable(file=fh, all_threads=True)
+        faulthandler.dump_traceback_later(max_wall_time + HANG_GRACE, exit=True, file=fh)
+        try:
+            row = run_mission(spec, max_wall_time)
+        finally:
+            faulthandler.cancel_dump_traceback_later()
+            faulthandler.disable()
+    path.unlink()
+    return row
+
+
+def _died(spec: dict[str, Any], watch: Path, tries: Counter[int]) -> dict[str, Any] | None:
+    """The row of a mission whose worker died: hung or crash from its stack file, or
+    ``None`` (run it again) when it had not started or left no dump."""
+    path = watch / f"{spec['k']}.stack"
+    dump = path.read_text(errors="replace") if path.exists() else ""
+    tries[spec["k"]] += 1
+    if not dump and tries[spec["k"]] < TRIES:
+        return None
+    row: dict[str, Any] = {"k": spec["k"], "vehicle": spec["vehicle"],
+                           "objective": spec["objective"], "environment": spec["environment"],
+                           "legs": len(spec["slack"]), "status": "", "energy": math.nan}
+    frames = [ln.strip() for ln in dump.splitlines() if ln.strip().startswith("File ")]
+    hung = dump.startswith("Timeout")
+    row["outcome"] = "hung" if hung else "crash"
+    row["seconds"] = math.nan
+    row["detail"] = (dump.splitlines()[0] if dump else "worker died, no dump") + (
+        " | " + " < ".join(frames[:3]) if frames else "")
+    return row
+
+
+def _on_pool(specs: list[dict[str, Any]], args: argparse.Namespace, watch: Path
+             ) -> Iterator[dict[str, Any]]:
+    """The rows on a local process pool, rebuilt after a worker dies."""
+    pending, tries = {s["k"]: s for s in specs}, Counter[int]()
+    while pending:
         with ProcessPoolExecutor(args.workers) as pool:
-            jobs = [pool.submit(run_mission, s, args.max_wall_time) for s in specs]
-            for job in as_completed(jobs):
-                yield job.result()
-        return
+            jobs: dict[Future[dict[str, Any]], dict[str, Any]] = {
+                pool.submit(watched_mission, s, args.max_wall_time, str(watch)): s
+                for s in pending.values()}
+            try:
+                for job in as_completed(jobs):
+                    row = job.result()
+                    del pending[row["k"]]
+                    yield row
+            except BrokenProcessPool:  # a worker died: the pool stops every job
+                done = [j for j in jobs if j.done() and j.exception() is None]
+                for job in done:
+                    if job.result()["k"] in pending:
+                        del pending[job.result()["k"]]
+                        yield job.result()
+        for k, spec in list(pending.items()):
+            if (dead := _died(spec, watch, tries)) is not None:
+                del pending[k]
+                yield dead
+
+
+def _on_dask(specs: list[dict[str, Any]], args: argparse.Namespace, watch: Path
+             ) -> Iterator[dict[str, Any]]:
+    """The rows on a Dask cluster; a task whose worker died fails at once (no automatic
+    retry), and is run again unless its stack file says why."""
+    import dask
     import distributed
 
     cluster = None
-    if args.scheduler:
-        client = distributed.Client(args.scheduler)
-    else:
-        cluster = distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None)
-        client = distributed.Client(cluster)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        if args.scheduler:
+            client = distributed.Client(args.scheduler)  # type: ignore[no-untyped-call]
+        else:
+            cluster = distributed.LocalCluster(  # type: ignore[no-untyped-call]
+                n_workers=args.workers, threads_per_worker=1, processes=True,
+                dashboard_address=None)
+            client = distributed.Client(cluster)  # type: ignore[no-untyped-call]
+    tries = Counter[int]()
+
+    def submit(spec: dict[str, Any]) -> Any:
+        return client.submit(watched_mission, spec, args.max_wall_time, str(watch),
+                             pure=False)
     try:
-        futures = client.map(run_mission, specs, [args.max_wall_time] * len(specs), pure=False)
-        for future in distributed.as_completed(futures):
-            yield future.result()
+        futures = {submit(s): s for s in specs}
+        ac = distributed.as_completed(list(futures))  # type: ignore[no-untyped-call]
+        for future in ac:
+            spec = futures.pop(future)
+            try:
+                yield future.result()
+            except distributed.KilledWorker:
+                if (dead := _died(spec, watch, tries)) is not None:
+                    yield dead
+                else:
+                    again = submit(spec)
+                    futures[again] = spec
+                    ac.add(again)  # type: ignore[no-untyped-call]
     finally:
-        client.close()
+        client.close()  # type: ignore[no-untyped-call]
         if cluster is not None:
             cluster.close()
+
+
+def _finished(specs: list[dict[str, Any]], args: argparse.Namespace
+              ) -> Iterator[dict[str, Any]]:
+    """The missions' rows as they finish, on the engine of ``args``, under the watchdog."""
+    watch = args.out / "watch"
+    watch.mkdir(parents=True, exist_ok=True)
+    if args.engine == "processes":
+        yield from _on_pool(specs, args, watch)
+    else:
+        yield from _on_dask(specs, args, watch)
 
 
 def _done(path: Path, seed: int) -> list[dict[str, Any]]:
@@ -310,7 +415,7 @@ def main() -> None:
         f"{time.perf_counter() - t0:.0f} s; revisions {', '.join(revisions)}")
     say(dict_table(summary, list(summary[0])))
     for r in rows:
-        if r["outcome"] in ("crash", "unverified", "proofless", "over_time"):
+        if r["outcome"] in ("crash", "unverified", "proofless", "over_time", "hung"):
             say(f"  {r['outcome']}: mission {r['k']} ({r['vehicle']}, {r['objective']}, "
                 f"{r['environment']}): {r['detail'][:200]}")
     print(str(say), end="")
