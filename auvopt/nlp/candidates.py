@@ -198,14 +198,15 @@ def candidates(vehicle: Vehicle, wps: Sequence[Waypoint], free_last: bool,
                arrival: float | None = None) -> Candidates:
     """The guesses of a mission, in the order tried (see the module docstring).
 
-    ``arrival`` [s]: with a free last arrival (``free_last`` or no time given), first the
+    ``arrival`` [s]: with a free last arrival (``free_last``), first the
     guesses built as if the mission ended then (the relaxed plan's arrival,
     :mod:`auvopt.nlp.relaxed`), the arrival left free in each, then the others. Without
     it a free last leg is guessed at about its fastest, and the weighted optimum can be
     several times slower.
     """
-    free = free_last or wps[-1].t is None
-    if arrival is None or not free or arrival <= _last_fixed(wps):
+    # a relaxed arrival at or before the last given time (a collapsed last leg) times
+    # nothing: the usual guesses only
+    if arrival is None or not free_last or arrival <= _last_fixed(wps):
         return _candidates(vehicle, wps, free_last, environment, yoyos)
     timed = _candidates(vehicle, [*wps[:-1], wps[-1].at(arrival)], False, environment, yoyos)
     rest = _candidates(vehicle, wps, free_last, environment, yoyos)

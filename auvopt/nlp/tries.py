@@ -110,7 +110,7 @@ def other_back_end(primary: str, failures: list[str]) -> str | None:
     fatrop calls no callback, so only a forked child bounds its wall time
     (:func:`~auvopt.nlp.clock.call_with_limit`): where none can be forked (a Dask
     worker is a daemonic process) it is not tried, since it could run without end (a
-    Remus mission at a no-go zone ran for 1.5 h in a soak's Dask worker)."""
+    Remus mission at a no-go zone ran for 1.8 h in a soak's Dask worker, until stopped)."""
     other = {"ipopt": "fatrop", "fatrop": "ipopt"}.get(primary)
     if other is None:
         return None

@@ -124,7 +124,7 @@ def test_no_fatrop_retry_where_its_wall_time_cannot_be_bounded(
         monkeypatch: pytest.MonkeyPatch) -> None:
     """fatrop's wall time is bounded only by a forked child: in a daemonic process (a
     Dask worker) ``plan`` does not retry with it after IPOPT's local verdict of
-    infeasibility (it ran for 1.5 h in a soak's worker); an iteration limit still gets
+    infeasibility (it ran for 1.8 h in a soak's worker); an iteration limit still gets
     the SQP."""
     from auvopt.nlp import tries
 
