@@ -7,7 +7,8 @@ Two profiles, chosen with the environment variable ``HYPOTHESIS_PROFILE``:
 ``default`` (variable unset or ``default``)
     Keeps the whole ``tests/robustness`` directory within a few minutes on a 2-core
     machine: 200 random missions per planner-kind test for the baseline, 30 for the NLP
-    (grid 10-25).
+    (grid 10-25) and 15 for each of the NLP's other back ends (fatrop, sqp-osqp), which
+    are slower per mission and are also checked by the targeted tests of ``tests/nlp``.
 ``nightly``
     Many more examples (``HYPOTHESIS_PROFILE=nightly pytest tests/robustness``).
 
@@ -15,7 +16,7 @@ Both are derandomized (the same examples every run) unless ``AUVOPT_NLP_RANDOM=1
 (``tests/hypothesis_profile.py``).
 
 The profiles are registered here under the names ``robustness-<profile>.<role>`` (role
-``baseline`` or ``nlp``) and the selected ones again as ``robustness.<role>``; the
+``baseline``, ``nlp`` or ``nlp-other``) and the selected ones again as ``robustness.<role>``; the
 property tests take their settings from :func:`hypothesis.settings.get_profile`. They
 are *not* loaded as Hypothesis' global default, so that the other test directories keep
 their own settings when the whole suite runs in one session.
@@ -41,8 +42,8 @@ PROFILE_VARIABLE = "HYPOTHESIS_PROFILE"
 
 #: examples per property test, by profile and role
 EXAMPLES: dict[str, dict[str, int]] = {
-    "default": {"baseline": 200, "nlp": 30},
-    "nightly": {"baseline": 5000, "nlp": 600},
+    "default": {"baseline": 200, "nlp": 30, "nlp-other": 15},
+    "nightly": {"baseline": 5000, "nlp": 600, "nlp-other": 600},
 }
 
 _COMMON = settings(

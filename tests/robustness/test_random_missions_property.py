@@ -46,6 +46,7 @@ ENERGY_RTOL = 1e-6  # claimed vs recomputed energy (the checker's own default)
 
 BASELINE_SETTINGS = settings.get_profile("robustness.baseline")
 NLP_SETTINGS = settings.get_profile("robustness.nlp")
+OTHER_SETTINGS = settings.get_profile("robustness.nlp-other")
 
 Draw = Callable[[st.SearchStrategy[Any]], Any]
 
@@ -303,7 +304,7 @@ def test_nlp_random_missions_verified_or_infeasible(missions_ran, name, data):
 @pytest.mark.slow
 @pytest.mark.parametrize("solver", ["fatrop", "sqp-osqp"])
 @pytest.mark.parametrize("name", BUNDLED)
-@NLP_SETTINGS
+@OTHER_SETTINGS
 @given(data=st.data())
 def test_nlp_other_solvers_random_missions(missions_ran, name, solver, data):
     """The same property with the other back ends (energy objective, all times fixed),
