@@ -4,26 +4,35 @@ IPOPT calls an iteration callback after every iteration: :class:`StopAt` stops i
 the clock passes its deadline (IPOPT then reports ``User_Requested_Stop``). Our SQP
 (:mod:`auvopt.nlp.sqp`) checks the deadline itself and gives OSQP the time left. fatrop
 calls no callback, so its solves run in a forked child process (:func:`call_with_limit`)
-that is killed at the deadline; where the platform cannot fork, or in a daemonic process
-(which may have no children: a Dask worker's), they run in this process without a limit.
+that is killed at the deadline. The child is forked with :func:`os.fork` itself, not a
+:class:`multiprocessing.Process`, so that a daemonic process (a Dask worker's) bounds it
+too; the child also ends itself ``ORPHAN_GRACE`` seconds after its deadline, so a parent
+killed before it could kill the child leaves no solver running. Only where the platform
+cannot fork does the solve run in this process, without a limit.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import multiprocessing
+import os
+import signal
 import time
+import traceback
 from collections.abc import Callable
 from typing import Any, TypeVar
 
 import casadi as ca
 
-__all__ = ["CAN_FORK", "StopAt", "call_with_limit", "can_limit", "remaining"]
+__all__ = ["CAN_FORK", "ORPHAN_GRACE", "StopAt", "call_with_limit", "can_limit", "remaining"]
 
 T = TypeVar("T")
 
 #: whether a solve can run in a child process that is killed at its deadline
-CAN_FORK = "fork" in multiprocessing.get_all_start_methods()
+CAN_FORK = hasattr(os, "fork") and "fork" in multiprocessing.get_all_start_methods()
+#: seconds past its deadline after which a limited call's child ends itself (SIGALRM)
+ORPHAN_GRACE = 10.0
 
 
 def remaining(deadline: float) -> float:
@@ -76,39 +85,69 @@ class StopAt(ca.Callback):
         self.tripped = False
 
 
-def _child(conn: Any, fn: Callable[[], Any]) -> None:  # pragma: no cover - in the child
-    conn.send(fn())
-    conn.close()
+def _child(receive: Any, send: Any, fn: Callable[[], Any], lifetime: float
+           ) -> None:  # pragma: no cover - runs in the forked child
+    """Send ``fn()`` back and exit; the default SIGALRM action ends the child after
+    ``lifetime`` seconds whatever it is doing (in C code too)."""
+    code = 1
+    try:
+        receive.close()
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.setitimer(signal.ITIMER_REAL, lifetime)
+        send.send(fn())
+        code = 0
+    except BaseException:  # the parent sees no result: its message names the exit code
+        traceback.print_exc()
+    finally:
+        os._exit(code)
+
+
+def _reap(pid: int) -> str:
+    """Kill the child ``pid`` if it still runs, wait for it, and say how it ended."""
+    with contextlib.suppress(ProcessLookupError):  # gone already: nothing to kill
+        os.kill(pid, signal.SIGKILL)
+    _, status = os.waitpid(pid, 0)
+    if os.WIFSIGNALED(status):
+        return f"signal {os.WTERMSIG(status)}"
+    return f"exit code {os.WEXITSTATUS(status)}"
 
 
 def can_limit() -> bool:
     """Whether :func:`call_with_limit` can stop a call at its deadline here (a forked
-    child; not in a daemonic process such as a Dask worker, which may have none)."""
-    return CAN_FORK and not multiprocessing.current_process().daemon
+    child, in a daemonic process too); false only on a platform without fork."""
+    return CAN_FORK
 
 
 def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
     """``fn()`` run in a forked child process, its (picklable) result sent back; None when
-    it has not returned within ``seconds`` (the child is then killed). Without fork, in a
-    daemonic process, or with an infinite limit, ``fn()`` runs here."""
+    it has not returned within ``seconds`` (the child is then killed). Without fork, or
+    with an infinite limit, ``fn()`` runs here.
+
+    Raises
+    ------
+    RuntimeError
+        The child ended without a result (an exception in ``fn``, printed by the child,
+        or a signal).
+    """
     if not can_limit() or not math.isfinite(seconds):
         return fn()
-    ctx = multiprocessing.get_context("fork")
-    receive, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_child, args=(send, fn), daemon=True)
-    child.start()
+    receive, send = multiprocessing.Pipe(duplex=False)
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child never returns from _child
+        _child(receive, send, fn, seconds + ORPHAN_GRACE)
     send.close()
+    ended = ""
     try:
         if receive.poll(seconds):
             try:
                 out: T = receive.recv()
                 return out
             except EOFError:  # the child died without a result
-                raise RuntimeError(f"the solver's process ended without a result "
-                                   f"(exit code {child.exitcode})") from None
+                ended = _reap(pid)
+                raise RuntimeError(
+                    f"the solver's process ended without a result ({ended})") from None
         return None
     finally:
-        if child.is_alive():
-            child.kill()
-        child.join(1.0)
+        if not ended:
+            _reap(pid)
         receive.close()

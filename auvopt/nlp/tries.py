@@ -108,9 +108,9 @@ def other_back_end(primary: str, failures: list[str]) -> str | None:
     and converges there.
 
     fatrop calls no callback, so only a forked child bounds its wall time
-    (:func:`~auvopt.nlp.clock.call_with_limit`): where none can be forked (a Dask
-    worker is a daemonic process) it is not tried, since it could run without end (a
-    Remus mission at a no-go zone ran for 1.8 h in a soak's Dask worker, until stopped)."""
+    (:func:`~auvopt.nlp.clock.call_with_limit`): on a platform without fork it is not
+    tried, since it could run without end (a Remus mission at a no-go zone ran for
+    1.8 h, until stopped, in a soak's Dask worker, when a daemonic process forked none)."""
     other = {"ipopt": "fatrop", "fatrop": "ipopt"}.get(primary)
     if other is None:
         return None

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time
 from typing import Any
 
@@ -122,10 +123,10 @@ def test_max_wall_time_must_be_positive(value: object) -> None:
 
 def test_no_fatrop_retry_where_its_wall_time_cannot_be_bounded(
         monkeypatch: pytest.MonkeyPatch) -> None:
-    """fatrop's wall time is bounded only by a forked child: in a daemonic process (a
-    Dask worker) ``plan`` does not retry with it after IPOPT's local verdict of
-    infeasibility (it ran for 1.8 h in a soak's worker); an iteration limit still gets
-    the SQP."""
+    """fatrop's wall time is bounded only by a forked child: where none can be forked
+    ``plan`` does not retry with it after IPOPT's local verdict of infeasibility (when a
+    daemonic process could not fork, it ran for 1.8 h in a soak's Dask worker); an
+    iteration limit still gets the SQP."""
     from auvopt.nlp import tries
 
     local = ["the baseline guess failed: ipopt returned 'Infeasible_Problem_Detected'"]
@@ -136,3 +137,77 @@ def test_no_fatrop_retry_where_its_wall_time_cannot_be_bounded(
     assert tries.other_back_end("ipopt", local) is None
     assert tries.other_back_end("ipopt", both) == "sqp-osqp"
     assert tries.other_back_end("fatrop", local) == "ipopt"
+
+
+def _in_daemon(task: Any) -> Any:
+    """``task()`` run in a daemonic process (as in a Dask worker), its result sent back."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    receive, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=lambda: send.send(task()), daemon=True)
+    proc.start()
+    try:
+        assert receive.poll(60.0), "the daemonic process did not answer"
+        return receive.recv()
+    finally:
+        proc.kill()
+        proc.join(5.0)
+
+
+@pytest.mark.skipif(not CAN_FORK, reason="a limited solve runs in a forked process")
+def test_a_daemonic_process_bounds_its_calls_too() -> None:
+    """A daemonic process may not start a multiprocessing child; the limit forks one
+    itself, so a call in a Dask worker stops at its deadline."""
+    import multiprocessing
+
+    def task() -> tuple[bool, Any, float]:
+        start = time.monotonic()
+        out = call_with_limit(lambda: time.sleep(30), 0.5)
+        return multiprocessing.current_process().daemon, out, time.monotonic() - start
+
+    daemon, out, seconds = _in_daemon(task)
+    assert daemon and out is None and seconds < 5.0
+    assert _in_daemon(lambda: call_with_limit(lambda: 6 * 7, 5.0)) == 42
+
+
+def _gone(pid: int) -> bool:
+    """Whether process ``pid`` has ended (a zombie that nobody reaps counts as ended)."""
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] == "Z"
+    except FileNotFoundError:
+        return True
+
+
+@pytest.mark.skipif(not (CAN_FORK and os.path.isdir("/proc")),
+                    reason="a forked child, watched through /proc")
+def test_a_child_whose_parent_was_killed_ends_itself(
+        monkeypatch: pytest.MonkeyPatch, tmp_path: Any) -> None:
+    """The parent is killed (SIGKILL) while its limited call runs: the child it forked
+    cannot be killed at the deadline any more, and ends itself ``ORPHAN_GRACE`` after."""
+    import multiprocessing
+    import signal
+
+    from auvopt.nlp import clock
+
+    monkeypatch.setattr(clock, "ORPHAN_GRACE", 0.5)
+    pidfile = tmp_path / "child.pid"
+
+    def hang() -> None:
+        pidfile.write_text(str(os.getpid()))
+        time.sleep(60)
+
+    parent = multiprocessing.get_context("fork").Process(
+        target=lambda: call_with_limit(hang, 1.0), daemon=True)
+    parent.start()
+    deadline = time.monotonic() + 30.0
+    while not pidfile.exists() or not pidfile.read_text():
+        assert time.monotonic() < deadline, "the child never started"
+        time.sleep(0.05)
+    os.kill(parent.pid, signal.SIGKILL)  # type: ignore[arg-type]
+    parent.join(5.0)
+    child = int(pidfile.read_text())
+    while not _gone(child) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert _gone(child), f"the orphaned child {child} still runs"
