@@ -273,6 +273,10 @@ class OperatingArea(Constraint):
         pts[:, 2] = np.clip(pts[:, 2], top, bottom)
         return pts, np.ones(len(pts), dtype=bool)
 
+    def depth_band(self) -> tuple[float, float]:
+        """``(min_depth, max_depth)`` [m]."""
+        return self.min_depth, self.max_depth
+
     def outline(self) -> list[FloatArray]:
         """The closed polygon ``(m + 1, 2)`` [m]."""
         return [np.vstack([self._vertices, self._vertices[:1]])]

@@ -150,6 +150,13 @@ class Constraint:
         default."""
         return []
 
+    def depth_band(self) -> tuple[float, float]:
+        """Optional hook: depths ``(top, bottom)`` [m, positive down] that the constraint
+        keeps the vehicle between, everywhere and always; ``(0, inf)`` (no bound) by
+        default. Guesses that choose depths of their own (a glider's saw-tooth turning
+        points) keep inside it, so that :meth:`repair` need not flatten them."""
+        return 0.0, math.inf
+
     @property
     def label(self) -> str:
         """``name``, or the class name when it is empty."""

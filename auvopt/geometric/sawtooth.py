@@ -69,14 +69,14 @@ def _angles(g: GliderParams) -> np.ndarray:
     return np.linspace(g.min_pitch, g.max_pitch, ANGLES)
 
 
-def band_of(max_depth: float, z0: float, z1: float, floor: float | None = None
-            ) -> tuple[float, float]:
-    """The depth band of the turning points [m]: ``[margin, max_depth - margin]`` (the
-    margin 0.5 % of ``max_depth``), not below ``floor`` less the margin, widened to hold
-    ``z0`` and ``z1``."""
+def band_of(max_depth: float, z0: float, z1: float, floor: float | None = None,
+            top: float = 0.0) -> tuple[float, float]:
+    """The depth band of the turning points [m]: ``[top + margin, max_depth - margin]``
+    (the margin 0.5 % of ``max_depth``), not below ``floor`` less the margin, widened to
+    hold ``z0`` and ``z1``."""
     margin = 0.005 * max_depth
     bottom = max_depth - margin if floor is None else min(max_depth, floor) - margin
-    return min(margin, z0, z1), max(bottom, z0, z1)
+    return min(top + margin, z0, z1), max(bottom, z0, z1)
 
 
 def _turns(m: int, sign: int, z0: float, z1: float, band: tuple[float, float],

@@ -35,14 +35,20 @@ def _glider(vehicle: Vehicle) -> GliderParams:
 
 def leg_band(vehicle: Vehicle, a: Waypoint, b: Waypoint, environment: Environment | None
              ) -> tuple[float, float]:
-    """The turning-point depth band of a leg (:func:`~.sawtooth.band_of`), above the
-    seabed's floor on the straight line between its ends when there is a seabed."""
-    floor = None
+    """The turning-point depth band of a leg (:func:`~.sawtooth.band_of`): above the
+    seabed's floor on the straight line between its ends when there is a seabed, and
+    inside every constraint's :meth:`~auvopt.constraints.Constraint.depth_band`."""
+    floor, top = None, 0.0
     if environment is not None and environment.seabed is not None:
         s = np.linspace(0.0, 1.0, 101)[:, None]
         xy = (1 - s) * np.array([a.x, a.y]) + s * np.array([b.x, b.y])
         floor = float(np.min(environment.floor(xy)))
-    return band_of(vehicle.max_depth, a.z, b.z, floor)
+    for c in environment.constraints if environment is not None else ():
+        upper, lower = c.depth_band()
+        top = max(top, upper)
+        if math.isfinite(lower):
+            floor = lower if floor is None else min(floor, lower)
+    return band_of(vehicle.max_depth, a.z, b.z, floor, top)
 
 
 def _turn_time(vehicle: Vehicle, yaw: float, a: Waypoint, b: Waypoint, first: bool
@@ -132,7 +138,8 @@ def sawtooth_trajectory(vehicle: Vehicle, waypoints: Sequence[Waypoint],
     counts : sequence of int or None, optional
         Glides per leg (None: the fewest that fit); default None for every leg.
     environment : Environment, optional
-        Its seabed bounds the depth band (the current is not taken into account).
+        Its seabed and its constraints' depth bands bound the depth band (the current is
+        not taken into account).
 
     Returns
     -------

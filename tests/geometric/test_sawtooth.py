@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -27,6 +28,43 @@ def test_band_is_the_envelope_less_a_margin_and_holds_the_ends() -> None:
     assert band_of(1000.0, 274.0, 298.0) == (5.0, 995.0)
     assert band_of(1000.0, 0.0, 998.0) == (0.0, 998.0)  # the leg's own ends are inside
     assert band_of(1000.0, 100.0, 200.0, floor=600.0) == (5.0, 595.0)
+    assert band_of(1000.0, 100.0, 200.0, floor=600.0, top=50.0) == (55.0, 595.0)
+    assert band_of(1000.0, 20.0, 200.0, top=50.0) == (20.0, 995.0)
+
+
+class Shelf(auvopt.Constraint):
+    """A user's depth band, 10-70 m everywhere, that a saw-tooth is told of."""
+
+    name = "shelf"
+
+    def symbolic(self, p: ca.SX, t: ca.SX) -> ca.SX:
+        return ca.vertcat(p[2] - 10.0, 70.0 - p[2])
+
+    def clearance(self, p: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return np.column_stack([p[:, 2] - 10.0, 70.0 - p[:, 2]])
+
+    def depth_band(self) -> tuple[float, float]:
+        return 10.0, 70.0
+
+
+#: a leg whose free saw-tooth turns at 101 m
+SHELF_LEG = [Waypoint(0.0, 103.8, 66.0, 57.4), Waypoint(1255.3, -111.0, -107.9, 51.5)]
+
+
+@pytest.mark.parametrize("constraint", [
+    auvopt.OperatingArea([(-141, -138), (136, -138), (136, 96), (-141, 96)], max_depth=80.0),
+    Shelf()], ids=["area", "user"])
+def test_turning_points_keep_inside_a_constraints_depth_band(
+        constraint: auvopt.Constraint) -> None:
+    free = sawtooth_trajectory(GLIDER, SHELF_LEG)
+    assert free is not None and max(w.z for w in free.waypoints) > 100.0
+    env = auvopt.Environment(constraints=(constraint,))
+    traj = sawtooth_trajectory(GLIDER, SHELF_LEG, environment=env)
+    assert traj is not None
+    top, bottom = constraint.depth_band()
+    depths = [w.z for w in traj.waypoints]
+    assert top <= min(depths) and max(depths) <= bottom
+    assert verify(GLIDER, traj, SHELF_LEG, environment=env).passed
 
 
 @pytest.mark.parametrize("slack", [1.3, 2.0, 5.0])
