@@ -20,6 +20,7 @@ import os
 import signal
 import time
 import traceback
+import warnings
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -106,7 +107,10 @@ def _reap(pid: int) -> str:
     """Kill the child ``pid`` if it still runs, wait for it, and say how it ended."""
     with contextlib.suppress(ProcessLookupError):  # gone already: nothing to kill
         os.kill(pid, signal.SIGKILL)
-    _, status = os.waitpid(pid, 0)
+    try:
+        _, status = os.waitpid(pid, 0)
+    except ChildProcessError:  # reaped already (SIGCHLD ignored): its status is lost
+        return "exit status unknown"
     if os.WIFSIGNALED(status):
         return f"signal {os.WTERMSIG(status)}"
     return f"exit code {os.WEXITSTATUS(status)}"
@@ -132,7 +136,13 @@ def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
     if not can_limit() or not math.isfinite(seconds):
         return fn()
     receive, send = multiprocessing.Pipe(duplex=False)
-    pid = os.fork()
+    with warnings.catch_warnings():
+        # Python >= 3.12 warns on fork in a threaded process (a Dask worker's): the child
+        # only runs the solver, sends the result and leaves by os._exit (multiprocessing's
+        # fork context, used before, does the same fork)
+        warnings.filterwarnings("ignore", "This process .* is multi-threaded",
+                                DeprecationWarning)
+        pid = os.fork()
     if pid == 0:  # pragma: no cover - the child never returns from _child
         _child(receive, send, fn, seconds + ORPHAN_GRACE)
     send.close()
