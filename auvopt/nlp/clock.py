@@ -4,8 +4,8 @@ IPOPT calls an iteration callback after every iteration: :class:`StopAt` stops i
 the clock passes its deadline (IPOPT then reports ``User_Requested_Stop``). Our SQP
 (:mod:`auvopt.nlp.sqp`) checks the deadline itself and gives OSQP the time left. fatrop
 calls no callback, so its solves run in a forked child process (:func:`call_with_limit`)
-that is killed at the deadline. The child is forked with :func:`os.fork` itself, not a
-:class:`multiprocessing.Process`, so that a daemonic process (a Dask worker's) bounds it
+that is killed at the deadline. The child is forked with ``os.fork`` itself, not a
+``multiprocessing.Process``, so that a daemonic process (a Dask worker's) bounds it
 too; the child also ends itself ``ORPHAN_GRACE`` seconds after its deadline, so a parent
 killed before it could kill the child leaves no solver running. Only where the platform
 cannot fork does the solve run in this process, without a limit.
