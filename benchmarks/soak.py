@@ -410,9 +410,11 @@ def main() -> None:
     summary.append(_counts(rows, "all"))
     say(machine_line(meta))
     revisions = sorted({str(r["revision"]) for r in rows})
-    say(f"soak: {len(rows)} missions (seed {args.seed}; {len(specs)} run now), engine "
-        f"{args.engine}, {args.workers} workers, max_wall_time {args.max_wall_time:g} s, "
-        f"{time.perf_counter() - t0:.0f} s; revisions {', '.join(revisions)}")
+    ran = ("none run now (--report)" if args.report else
+           f"{len(specs)} run now on {args.engine}, {args.workers} workers, max_wall_time "
+           f"{args.max_wall_time:g} s, {time.perf_counter() - t0:.0f} s")
+    say(f"soak: {len(rows)} missions (seed {args.seed}; {ran}); revisions "
+        f"{', '.join(revisions)}")
     say(dict_table(summary, list(summary[0])))
     for r in rows:
         if r["outcome"] in ("crash", "unverified", "proofless", "over_time", "hung"):
