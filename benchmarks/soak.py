@@ -180,15 +180,19 @@ def _environment(spec: dict[str, Any], wps: list[Any]) -> tuple[Any, list[Any]]:
     return None, []
 
 
+def _row(spec: dict[str, Any]) -> dict[str, Any]:
+    """A mission's row before its outcome is known."""
+    return {"k": spec["k"], "vehicle": spec["vehicle"], "objective": spec["objective"],
+            "environment": spec["environment"], "legs": len(spec["slack"]), "outcome": "",
+            "status": "", "seconds": math.nan, "energy": math.nan, "detail": ""}
+
+
 def run_mission(spec: dict[str, Any], max_wall_time: float) -> dict[str, Any]:
     """Plan one mission and check the result again (the worker's task)."""
     import auvopt
     from auvopt.verify import verify
 
-    row: dict[str, Any] = {"k": spec["k"], "vehicle": spec["vehicle"],
-                           "objective": spec["objective"], "environment": spec["environment"],
-                           "legs": len(spec["slack"]), "outcome": "", "status": "",
-                           "seconds": math.nan, "energy": math.nan, "detail": ""}
+    row = _row(spec)
     start = time.perf_counter()
     try:
         vehicle = _vehicle(spec["vehicle"])
@@ -252,16 +256,11 @@ def _died(spec: dict[str, Any], watch: Path, tries: Counter[int]) -> dict[str, A
     tries[spec["k"]] += 1
     if not dump and tries[spec["k"]] < TRIES:
         return None
-    row: dict[str, Any] = {"k": spec["k"], "vehicle": spec["vehicle"],
-                           "objective": spec["objective"], "environment": spec["environment"],
-                           "legs": len(spec["slack"]), "status": "", "energy": math.nan}
     frames = [ln.strip() for ln in dump.splitlines() if ln.strip().startswith("File ")]
-    hung = dump.startswith("Timeout")
-    row["outcome"] = "hung" if hung else "crash"
-    row["seconds"] = math.nan
-    row["detail"] = (dump.splitlines()[0] if dump else "worker died, no dump") + (
+    detail = (dump.splitlines()[0] if dump else "worker died, no dump") + (
         " | " + " < ".join(frames[:3]) if frames else "")
-    return row
+    return _row(spec) | {"outcome": "hung" if dump.startswith("Timeout") else "crash",
+                         "detail": detail}
 
 
 def _on_pool(specs: list[dict[str, Any]], args: argparse.Namespace, watch: Path
@@ -279,11 +278,11 @@ def _on_pool(specs: list[dict[str, Any]], args: argparse.Namespace, watch: Path
                     del pending[row["k"]]
                     yield row
             except BrokenProcessPool:  # a worker died: the pool stops every job
-                done = [j for j in jobs if j.done() and j.exception() is None]
-                for job in done:
-                    if job.result()["k"] in pending:
-                        del pending[job.result()["k"]]
-                        yield job.result()
+                for job in jobs:  # keep the rows that finished but were not yet taken
+                    if job.done() and job.exception() is None:
+                        row = job.result()
+                        if pending.pop(row["k"], None) is not None:
+                            yield row
         for k, spec in list(pending.items()):
             if (dead := _died(spec, watch, tries)) is not None:
                 del pending[k]

@@ -26,11 +26,12 @@ from typing import Any, TypeVar
 
 import casadi as ca
 
-__all__ = ["CAN_FORK", "ORPHAN_GRACE", "StopAt", "call_with_limit", "can_limit", "remaining"]
+__all__ = ["CAN_FORK", "ORPHAN_GRACE", "StopAt", "call_with_limit", "remaining"]
 
 T = TypeVar("T")
 
-#: whether a solve can run in a child process that is killed at its deadline
+#: whether a solve can run in a child process that is killed at its deadline (in a
+#: daemonic process too: the child is forked with ``os.fork`` itself)
 CAN_FORK = hasattr(os, "fork") and "fork" in multiprocessing.get_all_start_methods()
 #: seconds past its deadline after which a limited call's child ends itself (SIGALRM)
 ORPHAN_GRACE = 10.0
@@ -116,12 +117,6 @@ def _reap(pid: int) -> str:
     return f"exit code {os.WEXITSTATUS(status)}"
 
 
-def can_limit() -> bool:
-    """Whether :func:`call_with_limit` can stop a call at its deadline here (a forked
-    child, in a daemonic process too); false only on a platform without fork."""
-    return CAN_FORK
-
-
 def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
     """``fn()`` run in a forked child process, its (picklable) result sent back; None when
     it has not returned within ``seconds`` (the child is then killed). Without fork, or
@@ -133,7 +128,7 @@ def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
         The child ended without a result (an exception in ``fn``, printed by the child,
         or a signal).
     """
-    if not can_limit() or not math.isfinite(seconds):
+    if not CAN_FORK or not math.isfinite(seconds):
         return fn()
     receive, send = multiprocessing.Pipe(duplex=False)
     with warnings.catch_warnings():
@@ -146,18 +141,13 @@ def call_with_limit(fn: Callable[[], T], seconds: float) -> T | None:
     if pid == 0:  # pragma: no cover - the child never returns from _child
         _child(receive, send, fn, seconds + ORPHAN_GRACE)
     send.close()
-    ended = ""
     try:
-        if receive.poll(seconds):
-            try:
-                out: T = receive.recv()
-                return out
-            except EOFError:  # the child died without a result
-                ended = _reap(pid)
-                raise RuntimeError(
-                    f"the solver's process ended without a result ({ended})") from None
-        return None
+        if not receive.poll(seconds):
+            return None
+        with contextlib.suppress(EOFError):  # EOF: the child died without a result
+            out: T = receive.recv()
+            return out
     finally:
-        if not ended:
-            _reap(pid)
+        ended = _reap(pid)
         receive.close()
+    raise RuntimeError(f"the solver's process ended without a result ({ended})")

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from auvopt.environment import Environment
-from auvopt.nlp.clock import can_limit
+from auvopt.nlp.clock import CAN_FORK
 from auvopt.nlp.guess import BaselinePlan
 from auvopt.nlp.guess_env import Guess
 from auvopt.nlp.models import MODELS
@@ -114,7 +114,7 @@ def other_back_end(primary: str, failures: list[str]) -> str | None:
     other = {"ipopt": "fatrop", "fatrop": "ipopt"}.get(primary)
     if other is None:
         return None
-    bounded = other != "fatrop" or can_limit()
+    bounded = other != "fatrop" or CAN_FORK
     if bounded and any(v in f for f in failures for v in LOCAL_VERDICTS):
         return other
     if any(v in f for f in failures for v in ITERATION_LIMITS):

@@ -131,9 +131,9 @@ def test_no_fatrop_retry_where_its_wall_time_cannot_be_bounded(
 
     local = ["the baseline guess failed: ipopt returned 'Infeasible_Problem_Detected'"]
     both = [*local, "the far side failed: ipopt returned 'Maximum_Iterations_Exceeded'"]
-    monkeypatch.setattr(tries, "can_limit", lambda: True)
+    monkeypatch.setattr(tries, "CAN_FORK", True)
     assert tries.other_back_end("ipopt", local) == "fatrop"
-    monkeypatch.setattr(tries, "can_limit", lambda: False)
+    monkeypatch.setattr(tries, "CAN_FORK", False)
     assert tries.other_back_end("ipopt", local) is None
     assert tries.other_back_end("ipopt", both) == "sqp-osqp"
     assert tries.other_back_end("fatrop", local) == "ipopt"
